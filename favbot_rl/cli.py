@@ -1,0 +1,36 @@
+"""The ``favbot-rl`` command line: one sub-command per module in ``favbot_rl.commands``."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+#: sub-command name -> module defining ``register(subparsers)``; the module's parser sets
+#: ``func`` (called with the parsed args, returns an exit code or None).
+COMMANDS = {
+    "sweep": "favbot_rl.commands.sweep",
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="favbot-rl", description=__doc__)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for module in COMMANDS.values():
+        importlib.import_module(module).register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        code = args.func(args)
+    except ValueError as exc:  # bad input: one clear line, no traceback
+        print(f"favbot-rl {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    return int(code or 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
