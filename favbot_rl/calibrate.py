@@ -70,6 +70,9 @@ def read_sweep_csv(path_or_text: str | Path) -> Sweep:
             raise ValueError(f"row {i}: duplicate freq_khz {int(f)} (first at row {seen[int(f)]})")
         seen[int(f)] = i
         rows.append(vals)
+    if not rows:
+        raise ValueError("sweep CSV has a header but no data rows; expected one row per "
+                         "measured frequency (1..100 kHz, missing frequencies allowed)")
     cols = {c: np.array([r[c] for r in rows]) for c in COLUMNS}
     cols["freq_khz"] = cols["freq_khz"].astype(np.int64)
     return Sweep(**cols)
@@ -152,6 +155,10 @@ def make_loss(sweep: Sweep, base: RobotParams, noise_cfg, *, n_perturb=8, seed=0
     return loss
 
 
+#: noise-free twists (M, 3) at frequencies (M,), jitted (op by op it takes seconds)
+_twists = jax.jit(jax.vmap(model.twist, in_axes=(0, None)))
+
+
 def fit(cfg: RobotConfig, sweep: Sweep, *, starts: int = 16, steps: int = 3000, lr: float = 0.01,
         seed: int = 0, init_noise: float = 0.1, n_perturb: int = 16,
         sensitive_khz: tuple[int, ...] = ()) -> tuple[RobotConfig, dict]:
@@ -193,8 +200,7 @@ def fit(cfg: RobotConfig, sweep: Sweep, *, starts: int = 16, steps: int = 3000, 
     best = int(jnp.argmin(final_loss))
     vbest = jax.tree_util.tree_map(lambda a: a[best], finals)
     fitted = to_config(cfg, _to_params(vbest, base, soft_lo))
-    pred = np.asarray(jax.vmap(model.twist, in_axes=(0, None))(
-        jnp.asarray(sweep.freq_khz, jnp.float32), fitted.params()))
+    pred = np.asarray(_twists(jnp.asarray(sweep.freq_khz, jnp.float32), fitted.params()))
     err = pred - np.stack([sweep.v_t, sweep.v_l, sweep.omega], -1)
     report = {"best_start": best, "loss": float(final_loss[best]),
               "losses": [float(x) for x in final_loss],

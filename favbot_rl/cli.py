@@ -10,6 +10,10 @@ import sys
 #: ``func`` (called with the parsed args, returns an exit code or None).
 COMMANDS = {
     "sweep": "favbot_rl.commands.sweep",
+    "train-cnn": "favbot_rl.commands.train_cnn",
+    "replay": "favbot_rl.commands.replay",
+    "calibrate": "favbot_rl.commands.calibrate",
+    "export": "favbot_rl.commands.export",
 }
 
 

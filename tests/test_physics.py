@@ -43,11 +43,20 @@ def test_shorter_bristles_shift_modes_up(cfg):
 
 
 def test_more_friction_slows_the_robot(cfg):
-    v = lambda c: np.hypot(*np.asarray(model.twist_table(c.params()))[:, :2].T)
-    base, sticky = v(cfg), v(cfg.replace(mu_s=1.3))
-    moving = base > 0.2
-    assert moving.sum() >= 10
+    """Every slipping contact drifts slower, and so does the body at the paper's modes."""
+    def drift(c):
+        p = c.params()
+        return np.stack([np.linalg.norm(np.asarray(model.contact_state(float(f), p)[0]), axis=-1)
+                         for f in range(1, 101)])
+    base, sticky = drift(cfg), drift(cfg.replace(mu_s=1.3))
+    moving = base > 0.05
+    assert moving.sum() >= 20
     assert np.all(sticky[moving] < base[moving])
+    v = lambda c: np.hypot(*np.asarray(model.twist_table(c.params()))[:, :2].T)
+    vb, vs = v(cfg), v(cfg.replace(mu_s=1.3))
+    for f in (5, 9, 11, 57):   # (at 59 kHz contacts partly cancel: net speed may not drop)
+        assert vs[f - 1] < vb[f - 1], f
+    assert vs.sum() < 0.8 * vb.sum()
 
 
 def test_beam_theory_matches_the_physics_notes(cfg):
@@ -175,3 +184,10 @@ def test_unknown_or_ill_typed_key_is_refused(cfg):
 
 def test_config_round_trips(cfg):
     assert from_dict(RobotConfig, to_dict(cfg)) == cfg
+
+
+@pytest.mark.parametrize("bad", [0, 101, -5, 2.5])
+def test_frequency_outside_range_is_refused(params, bad):
+    with pytest.raises(ValueError, match=r"1\.\.100"):
+        model.twist_at(bad, params)
+    assert np.asarray(model.twist_at(9, params)).shape == (3,)

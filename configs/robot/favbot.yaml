@@ -16,111 +16,123 @@ modes:
 - bristle: 1
   boundary: free
   order: 1
-  calib: 0.90619
-  q: 2.284
-  gain: 0.10725
-  phi_deg: -4.714
-  psi_deg: 60.539
+  calib: 0.95032
+  q: 1.859
+  gain: 0.09079
+  phi_deg: -0.615
+  psi_deg: 32.525
   share:
-  - 0.54783
-  - 0.67819
-  - 0.77967
+  - 0.95415
+  - 0.75459
+  - 0.88007
 - bristle: 1
   boundary: guided
   order: 1
-  calib: 0.96866
-  q: 2.067
-  gain: 0.28671
-  phi_deg: -1.193
-  psi_deg: -29.544
+  calib: 0.97844
+  q: 2.012
+  gain: 0.26213
+  phi_deg: 0.442
+  psi_deg: -52.312
   share:
-  - 0.62926
-  - 0.79572
-  - 0.68715
+  - 0.84352
+  - 0.91356
+  - 0.81018
 - bristle: 0
   boundary: guided
   order: 1
-  calib: 1.08218
-  q: 6.654
-  gain: 0.21294
-  phi_deg: -1.543
-  psi_deg: -16.204
+  calib: 1.08182
+  q: 13.275
+  gain: 0.16026
+  phi_deg: 3.451
+  psi_deg: -13.098
   share:
-  - 0.59003
-  - 0.71225
-  - 0.77387
+  - 0.68251
+  - 0.78853
+  - 0.88888
 - bristle: 2
   boundary: guided
   order: 1
-  calib: 1.2098
-  q: 7.161
-  gain: 0.04426
-  phi_deg: -28.804
-  psi_deg: -17.139
+  calib: 1.19015
+  q: 7.264
+  gain: 0.03262
+  phi_deg: -78.408
+  psi_deg: -3.513
   share:
-  - 0.20186
-  - 0.86585
-  - 0.54681
+  - 0.47189
+  - 1.10656
+  - 0.6281
 - bristle: 1
   boundary: pinned
   order: 1
-  calib: 0.89608
-  q: 4.627
-  gain: 0.12066
-  phi_deg: -1.135
-  psi_deg: 26.775
+  calib: 0.89905
+  q: 5.06
+  gain: 0.09126
+  phi_deg: -0.317
+  psi_deg: 33.109
   share:
-  - 4.61764
-  - 0.75735
-  - 0.79876
+  - 5.50155
+  - 0.81082
+  - 0.70453
 - bristle: 2
   boundary: pinned
   order: 1
-  calib: 0.67519
-  q: 19.719
-  gain: 0.11903
-  phi_deg: -1.852
-  psi_deg: -39.358
+  calib: 0.68376
+  q: 30.725
+  gain: 0.12172
+  phi_deg: 0.003
+  psi_deg: -8.574
   share:
-  - 0.03405
-  - 0.85848
-  - 0.87556
+  - 0.01302
+  - 0.92715
+  - 0.97141
 - bristle: 1
   boundary: pinned
   order: 2
-  calib: 1.02094
-  q: 83.994
-  gain: 0.04519
-  phi_deg: 82.36
-  psi_deg: 2.835
+  calib: 1.01175
+  q: 38.369
+  gain: 0.04665
+  phi_deg: 75.771
+  psi_deg: -8.577
   share:
-  - 0.61771
-  - 0.79909
-  - -0.7187
+  - 0.9642
+  - 0.97366
+  - -0.91835
 - bristle: 2
   boundary: pinned
   order: 2
-  calib: 1.14083
-  q: 28.826
-  gain: 0.07974
-  phi_deg: -99.42
-  psi_deg: 58.817
+  calib: 1.15179
+  q: 39.866
+  gain: 0.06529
+  phi_deg: -96.115
+  psi_deg: 13.442
   share:
-  - 0.32646
-  - 0.86917
-  - -1.24751
+  - 0.72509
+  - 0.89889
+  - -0.90534
 - bristle: 0
   boundary: free
   order: 3
-  calib: 1.04896
-  q: 25.766
-  gain: 0.16884
-  phi_deg: 98.702
-  psi_deg: 65.332
+  calib: 1.02147
+  q: 101.844
+  gain: 0.05405
+  phi_deg: 99.301
+  psi_deg: -13.562
   share:
-  - 0.27118
-  - -1.06692
-  - 0.92033
+  - 0.25943
+  - -0.81954
+  - 0.54779
+- bristle: 1
+  boundary: guided
+  order: 3
+  calib: 1.14199
+  q: 32.44
+  gain: 0.14759
+  phi_deg: -100.282
+  psi_deg: -71.724
+  share:
+  - 0.24237
+  - 0.70493
+  - -0.82557
 youngs_modulus_gpa: 193.0
 density_kg_m3: 8000.0
 tilt_deg: 20.0
@@ -137,22 +149,22 @@ rolloff_khz: 23.0
 mu_s: 1.0
 softness: 0.02
 bounce_threshold: 2.0
-speed_scale_cm_s: 15.2852
+speed_scale_cm_s: 16.20094
 tilt_drift_cm_s_per_deg: 0.3
 substrate: glass
 noise:
-  f0_global_sigma: 0.003
-  f0_mode_sigma: 0.002
-  q_log_sigma: 0.05
+  f0_global_sigma: 0.001
+  f0_mode_sigma: 0.001
+  q_log_sigma: 0.03
   gain_log_sigma: 0.03
   com_sigma_mm: 0.02
-  mu_log_sigma: 0.05
+  mu_log_sigma: 0.03
   tilt_sigma_deg: 0.3
   f0_jitter_sigma: 0.001
   mu_jitter_sigma: 0.015
-  speed_sigma: 0.1
+  speed_sigma: 0.06
   speed_tau_s: 0.5
   heading_diffusion: 0.0001
   kick_rate_per_cm: 0.01
-  kick_sigma_rad: 0.15
+  kick_sigma_rad: 0.08
   bounce_kick_rate: 10.0

@@ -157,3 +157,19 @@ def twist_table(p: RobotParams, freqs_khz=None) -> jnp.ndarray:
     """Noise-free twist at every commanded frequency 1..100 kHz: (100, 3)."""
     freqs = jnp.arange(1, 101, dtype=jnp.float32) if freqs_khz is None else freqs_khz
     return jax.vmap(twist, in_axes=(0, None))(freqs, p)
+
+
+def check_frequency(freq_khz) -> int:
+    """Host-side validation of a commanded frequency: an integer kHz in 1..100."""
+    f = float(freq_khz)
+    if not (f == int(f) and 1 <= f <= 100):
+        raise ValueError(f"frequency {freq_khz!r} kHz is outside the commanded range: an integer 1..100")
+    return int(f)
+
+
+def twist_at(freq_khz, p: RobotParams) -> jnp.ndarray:
+    """``twist`` for a validated commanded frequency (host entry point; raises on bad input)."""
+    return _twist_jit(jnp.float32(check_frequency(freq_khz)), p)
+
+
+_twist_jit = jax.jit(twist)

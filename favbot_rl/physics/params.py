@@ -82,21 +82,21 @@ class ModeConfig:
 class NoiseConfig:
     """Per-actuation noise (sub-step level) and per-episode randomisation scales."""
     # per episode (``perturb``)
-    f0_global_sigma: float = 0.003   # common relative resonance shift
-    f0_mode_sigma: float = 0.002     # per-mode relative resonance shift
-    q_log_sigma: float = 0.05        # lognormal spread of Q
+    f0_global_sigma: float = 0.001   # common relative resonance shift
+    f0_mode_sigma: float = 0.001     # per-mode relative resonance shift
+    q_log_sigma: float = 0.03        # lognormal spread of Q
     gain_log_sigma: float = 0.03     # lognormal spread of modal gains
     com_sigma_mm: float = 0.02       # centre-of-mass shift (feeds contact loads)
-    mu_log_sigma: float = 0.05       # lognormal spread of static friction
+    mu_log_sigma: float = 0.03       # lognormal spread of static friction
     tilt_sigma_deg: float = 0.3      # floor tilt: gravity drift while vibrating
     # per sub-step (``actuate``)
     f0_jitter_sigma: float = 0.001   # local contact-stiffness jitter of every f0
     mu_jitter_sigma: float = 0.015   # local friction jitter
-    speed_sigma: float = 0.10        # OU speed multiplier, stationary std
+    speed_sigma: float = 0.06        # OU speed multiplier, stationary std
     speed_tau_s: float = 0.5         # OU correlation time
     heading_diffusion: float = 1e-4  # rad^2 per cm travelled
     kick_rate_per_cm: float = 0.01   # heading jumps per cm travelled (small obstacles)
-    kick_sigma_rad: float = 0.15     # size of a heading jump
+    kick_sigma_rad: float = 0.08     # size of a heading jump
     bounce_kick_rate: float = 10.0   # heading jumps per second per unit of contact bounce
 
     def __post_init__(self):
