@@ -1,0 +1,183 @@
+"""The FAVbot environment as a brax ``Env``: one step is one control cycle of the robot.
+
+Glue only: the physics is ``favbot_rl.physics``, the observation ``favbot_rl.camera``, the
+world ``favbot_rl.envs.scenario``.
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+from brax.envs.base import Env, State
+from flax import struct
+
+from favbot_rl import camera
+from favbot_rl.config import load
+from favbot_rl.envs.config import DURATION_UNIT_S, N_DURATION, N_FREQ, EnvConfig, piezo_power_w
+from favbot_rl.envs.scenario import Generator, make_generator
+from favbot_rl.physics import dynamics, model
+from favbot_rl.physics.params import RobotParams, load_robot
+
+
+@struct.dataclass
+class Sim:
+    """Everything that evolves in an episode (brax's ``pipeline_state``)."""
+    pose: jnp.ndarray           # (3,) x, y (cm), theta (rad, CCW)
+    noise: dynamics.NoiseState  # OU noise processes
+    robot: RobotParams          # this episode's robot
+    derived: model.Derived      # its per-episode constants
+    cam: camera.CameraParams    # this episode's photometry
+    targets: jnp.ndarray        # (M + 1, 3) star placements
+    move_times: jnp.ndarray     # (M + 1,) when each placement becomes active
+    time: jnp.ndarray           # () simulated seconds
+    energy: jnp.ndarray         # () joules drawn from the battery
+    steps: jnp.ndarray          # () int32 control cycles so far
+    seed: jnp.ndarray           # () uint32 per-episode seed of the sensor noise
+    key: jax.Array              # PRNG key of the episode
+
+
+class FavbotEnv(Env):
+    """FAVbot searching for and driving to a star, seen through its 30x40 camera.
+
+    Observation: ``uint8 (30, 40)`` grey frame taken after the action (vibration off).
+    Action (``cfg.action_mode``): ``frequency`` int k in [0, 100) -> (k + 1) kHz for
+    ``cfg.duration_s``; ``duration`` int (2,) (k, j) -> (k + 1) kHz for (j + 1) x 100 ms;
+    ``duration_flat`` int in [0, 5000) -> (k, j) = divmod(a, 50). Out-of-range actions are
+    clipped inside jit and flagged in ``metrics["invalid_action"]`` (the gymnasium and SB3
+    adapters raise instead).
+    Reward: ``reward_progress`` per cm gained, minus ``reward_time`` per simulated second,
+    plus ``reward_success`` on arrival; terms in ``metrics["reward/<term>"]``.
+    Termination: robot centre within ``success_radius_cm`` of the (last) star placement.
+    Truncation (``info["truncation"]``): ``max_time_s`` of mission time or an empty battery.
+
+    >>> env = FavbotEnv()
+    >>> state = jax.jit(env.reset)(jax.random.PRNGKey(0))
+    >>> state = jax.jit(env.step)(state, jnp.int32(4))   # 5 kHz for 1 s, then look
+    >>> state.obs.shape, state.obs.dtype, float(state.metrics["time_s"]) > 4.5
+    ((30, 40), dtype('uint8'), True)
+    """
+
+    def __init__(self, cfg: EnvConfig = EnvConfig(), generator: Generator | None = None):
+        self.cfg = cfg
+        self.robot_cfg = load_robot(cfg.robot)
+        self.cam_cfg = load(camera.CameraConfig, cfg.camera, "camera")
+        self.cam_params, self.cam_static = self.cam_cfg.params(), self.cam_cfg.static()
+        self.nominal = self.robot_cfg.params()
+        self.generator = generator or make_generator(cfg.scenario, self.nominal, self.robot_cfg.noise)
+
+    # ----------------------------------------------------------------- spaces
+    @property
+    def observation_size(self):
+        return (self.cam_static.rows, self.cam_static.cols)
+
+    @property
+    def action_size(self) -> int:
+        return 2 if self.cfg.action_mode == "duration" else 1
+
+    @property
+    def backend(self) -> str:
+        return "favbot"
+
+    @property
+    def action_nvec(self) -> tuple[int, ...]:
+        """Number of choices per action component."""
+        return {"frequency": (N_FREQ,), "duration": (N_FREQ, N_DURATION),
+                "duration_flat": (N_FREQ * N_DURATION,)}[self.cfg.action_mode]
+
+    def decode_action(self, action):
+        """(freq_khz, duration_s, invalid) from an action of ``action_mode``."""
+        a = jnp.asarray(action, jnp.int32)
+        if self.cfg.action_mode == "frequency":
+            k, j, invalid = a.reshape(()), None, (a < 0) | (a >= N_FREQ)
+        elif self.cfg.action_mode == "duration":
+            k, j = a[0], a[1]
+            invalid = (k < 0) | (k >= N_FREQ) | (j < 0) | (j >= N_DURATION)
+        else:
+            a = a.reshape(())
+            invalid = (a < 0) | (a >= N_FREQ * N_DURATION)
+            a = jnp.clip(a, 0, N_FREQ * N_DURATION - 1)
+            k, j = a // N_DURATION, a % N_DURATION
+        freq = (jnp.clip(k, 0, N_FREQ - 1) + 1).astype(jnp.float32)
+        if j is None:
+            dur = jnp.float32(self.cfg.duration_s)
+        else:
+            dur = (jnp.clip(j, 0, N_DURATION - 1) + 1).astype(jnp.float32) * DURATION_UNIT_S
+        return freq, dur, jnp.any(invalid)
+
+    # ----------------------------------------------------------------- dynamics
+    def reset_sim(self, rng: jax.Array) -> Sim:
+        k_sc, k_noise, k_cam, k_seed, k_ep = jax.random.split(rng, 5)
+        sc = self.generator(k_sc)
+        jb, jc = jax.random.uniform(k_cam, (2,), minval=-1.0, maxval=1.0)
+        s = self.cfg.scenario
+        cam = self.cam_params.replace(brightness=self.cam_params.brightness + s.brightness_jitter * jb,
+                                      contrast=self.cam_params.contrast * (1.0 + s.contrast_jitter * jc))
+        return Sim(pose=sc.pose, noise=dynamics.init_noise(k_noise, sc.robot), robot=sc.robot,
+                   derived=model.derive(sc.robot), cam=cam, targets=sc.targets, move_times=sc.move_times,
+                   time=jnp.float32(0.0), energy=jnp.float32(0.0), steps=jnp.int32(0),
+                   seed=jax.random.bits(k_seed, (), jnp.uint32), key=k_ep)
+
+    def target(self, sim: Sim) -> jnp.ndarray:
+        idx = jnp.sum(sim.time >= sim.move_times) - 1
+        return sim.targets[jnp.clip(idx, 0, sim.targets.shape[0] - 1)]
+
+    def observe(self, sim: Sim) -> jnp.ndarray:
+        seed = sim.seed + sim.steps.astype(jnp.uint32) * jnp.uint32(0x9E3779B9)
+        return camera.render(sim.pose, self.target(sim), sim.cam, seed, self.cam_static)
+
+    def _metrics(self, sim: Sim, **extra) -> dict:
+        tgt = self.target(sim)
+        dist = jnp.linalg.norm(sim.pose[:2] - tgt[:2])
+        base = {"distance_cm": dist, "bearing_rad": camera.bearing(sim.pose, tgt), "time_s": sim.time,
+                "energy_j": sim.energy, "success": (dist < self.cfg.success_radius_cm) &
+                (sim.time >= sim.move_times[-1]), "freq_khz": jnp.float32(0.0),
+                "duration_s": jnp.float32(0.0), "invalid_action": jnp.bool_(False),
+                "reward/progress": jnp.float32(0.0), "reward/time": jnp.float32(0.0),
+                "reward/success": jnp.float32(0.0)}
+        base.update(extra)
+        return {k: jnp.asarray(v, jnp.float32) for k, v in base.items()}
+
+    def transition(self, sim: Sim, action):
+        """Physics of one control cycle.
+
+        Returns the new sim, metrics, reward, flags ``[terminated, truncated]`` and a fresh
+        key for whoever resets the episode (``AutoReset``).
+        """
+        cfg = self.cfg
+        freq, dur, invalid = self.decode_action(action)
+        key, k_act, k_vis, k_idle, k_next = jax.random.split(sim.key, 5)
+        pose, ns, _ = dynamics.actuate(k_act, sim.pose, sim.noise, freq, dur, sim.robot,
+                                       cfg.n_substeps, sim.derived)
+        vision = jnp.maximum(0.0, cfg.vision_s + cfg.vision_std_s * jax.random.normal(k_vis, ()))
+        ns = dynamics.idle(k_idle, ns, vision, sim.robot)
+        power = cfg.mcu_w + cfg.driver_w + cfg.boost_w
+        energy = (sim.energy + power * (dur + vision) + cfg.camera_w * vision
+                  + piezo_power_w(freq, cfg, sim.robot.rolloff_khz) * dur)
+        new = sim.replace(pose=pose, noise=ns, time=sim.time + dur + vision, energy=energy,
+                          steps=sim.steps + 1, key=key)
+        tgt = self.target(new)  # progress is measured to the star as it stands now
+        before = jnp.linalg.norm(sim.pose[:2] - tgt[:2])
+        after = jnp.linalg.norm(pose[:2] - tgt[:2])
+        success = (after < cfg.success_radius_cm) & (new.time >= new.move_times[-1])
+        r_prog = cfg.reward_progress * (before - after)
+        r_time = -cfg.reward_time * (dur + vision)
+        r_succ = cfg.reward_success * success
+        truncated = ((new.time >= cfg.max_time_s) | (energy >= cfg.battery_j)) & ~success
+        metrics = self._metrics(new, freq_khz=freq, duration_s=dur, invalid_action=invalid,
+                                **{"reward/progress": r_prog, "reward/time": r_time,
+                                   "reward/success": r_succ})
+        return new, metrics, r_prog + r_time + r_succ, jnp.stack([success, truncated]), k_next
+
+    # ----------------------------------------------------------------- brax API
+    def reset(self, rng: jax.Array) -> State:
+        sim = self.reset_sim(rng)
+        return State(pipeline_state=sim, obs=self.observe(sim), reward=jnp.float32(0.0),
+                     done=jnp.float32(0.0), metrics=self._metrics(sim),
+                     info={"truncation": jnp.float32(0.0)})
+
+    def step(self, state: State, action) -> State:
+        sim, metrics, reward, flags, _ = self.transition(state.pipeline_state, action)
+        done = flags[0] | flags[1]
+        return state.replace(pipeline_state=sim, obs=self.observe(sim), reward=reward.astype(jnp.float32),
+                             done=done.astype(jnp.float32), metrics=metrics,
+                             info={**state.info, "truncation": flags[1].astype(jnp.float32)})

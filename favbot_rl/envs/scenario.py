@@ -1,0 +1,72 @@
+"""Scenario generators: where the robot and the star start, how the star moves, which robot.
+
+A generator is any callable ``(key) -> Scenario``; the env takes one by injection, so tests
+and experiments can hand-build theirs (``fixed_scenario``). The default, ``sample_scenario``,
+follows the paper's setups: the star at a random distance and bearing (possibly out of the
+60 deg view, as in the first experiment), the card facing the robot, and for the moving
+target (Fig. 10c) ``moves`` re-placements every ``move_every_s`` simulated seconds.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import jax
+import jax.numpy as jnp
+from flax import struct
+
+from favbot_rl.envs.config import ScenarioConfig
+from favbot_rl.physics import dynamics
+from favbot_rl.physics.params import NoiseConfig, RobotParams
+
+
+@struct.dataclass
+class Scenario:
+    """One episode's world."""
+    pose: jnp.ndarray          # (3,) robot start (x, y, theta), cm / rad
+    targets: jnp.ndarray       # (M + 1, 3) star (x, y, facing) before and after each move
+    move_times: jnp.ndarray    # (M + 1,) simulated time each placement becomes active (0 first)
+    robot: RobotParams         # the episode's (perturbed) robot
+
+
+Generator = Callable[[jax.Array], Scenario]
+
+
+def _place(key, origin_xy, heading, dist_range, bearing_range_rad, facing_jitter_rad):
+    kd, kb, kf = jax.random.split(key, 3)
+    dist = jax.random.uniform(kd, (), minval=dist_range[0], maxval=dist_range[1])
+    bear = jax.random.uniform(kb, (), minval=bearing_range_rad[0], maxval=bearing_range_rad[1])
+    ang = heading + bear
+    xy = origin_xy + dist * jnp.stack([jnp.cos(ang), jnp.sin(ang)])
+    facing = ang + jnp.pi + facing_jitter_rad * jax.random.uniform(kf, (), minval=-1.0, maxval=1.0)
+    return jnp.concatenate([xy, facing[None]])
+
+
+def make_generator(cfg: ScenarioConfig, robot: RobotParams, noise: NoiseConfig) -> Generator:
+    """The default generator for ``cfg`` around the nominal ``robot``."""
+    bearing = tuple(jnp.deg2rad(jnp.asarray(b, jnp.float32)) for b in cfg.bearing_deg)
+    jitter = float(jnp.deg2rad(cfg.facing_jitter_deg))
+
+    def sample_scenario(key: jax.Array) -> Scenario:
+        k_pose, k_first, k_moves, k_robot = jax.random.split(key, 4)
+        theta = jax.random.uniform(k_pose, (), minval=-jnp.pi, maxval=jnp.pi)
+        pose = jnp.stack([0.0, 0.0, theta]).astype(jnp.float32)
+        first = _place(k_first, pose[:2], theta, cfg.distance_cm, bearing, jitter)
+        targets = [first]
+        for k in jax.random.split(k_moves, cfg.moves):  # static count: a Python loop is fine
+            prev = targets[-1]
+            # re-placed around the old star, anywhere: the robot must search again
+            targets.append(_place(k, prev[:2], 0.0, cfg.move_distance_cm, (-jnp.pi, jnp.pi), jnp.pi))
+        # re-placed cards face roughly back towards the previous location
+        targets = jnp.stack(targets)
+        times = cfg.move_every_s * jnp.arange(cfg.moves + 1, dtype=jnp.float32)
+        bot = dynamics.perturb(k_robot, robot, noise, cfg.robot_randomization)
+        return Scenario(pose=pose, targets=targets, move_times=times, robot=bot)
+    return sample_scenario
+
+
+def fixed_scenario(pose, target, robot: RobotParams) -> Generator:
+    """A generator that always returns the same hand-built world (tests, demos)."""
+    sc = Scenario(pose=jnp.asarray(pose, jnp.float32), targets=jnp.asarray(target, jnp.float32)[None],
+                  move_times=jnp.zeros((1,), jnp.float32), robot=robot)
+    return lambda key: sc
