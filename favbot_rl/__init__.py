@@ -1,3 +1,12 @@
-"""favbot_rl: simulate FAVbot, evaluate the paper's controller, train policies."""
+"""favbot_rl: simulate FAVbot, evaluate the paper's controller, train policies.
+
+Importing the package registers the gymnasium environments ``favbot/FAVbot-v0``,
+``favbot/FAVbotDuration-v0`` and ``favbot/FAVbotDurationFlat-v0`` (gymnasium only; JAX
+and torch are imported when an env is made).
+"""
+
+from favbot_rl.envs.registration import register_envs
 
 __version__ = "0.1.0"
+
+register_envs()
