@@ -69,8 +69,8 @@ def test_same_seed_bitwise_identical_and_seeds_differ(batched):
 
 
 def test_no_prng_key_reuse(env):
-    with jax.debug_key_reuse(True):
-        state = env.reset(jax.random.PRNGKey(1))
+    with jax.debug_key_reuse(True):            # typed keys: the checker tracks them
+        state = env.reset(jax.random.key(1))
         state = env.step(state, jnp.int32(8))
         env.step(state, jnp.int32(56))
 

@@ -50,7 +50,7 @@ class EnvConfig:
     camera: str = "default"               # camera config name or YAML path
     action_mode: ActionMode = "frequency"  # Discrete(100) | MultiDiscrete([100, 50]) | Discrete(5000)
     duration_s: float = 1.0               # actuation duration of the frequency-only action
-    n_substeps: int = 2                   # pose sub-steps per actuation
+    n_substeps: int = 1                   # pose sub-steps per actuation (noise per sub-step)
     vision_s: float = 3.59                # vision pipeline time (paper: 3.59 +- 0.12 s)
     vision_std_s: float = 0.12
     success_radius_cm: float = 4.0        # robot centre within this of the star: reached

@@ -15,7 +15,7 @@ from favbot_rl import camera
 from favbot_rl.config import load
 from favbot_rl.envs.config import DURATION_UNIT_S, N_DURATION, N_FREQ, EnvConfig, piezo_power_w
 from favbot_rl.envs.scenario import Generator, make_generator
-from favbot_rl.physics import dynamics, model
+from favbot_rl.physics import dynamics, fastrng, model
 from favbot_rl.physics.params import RobotParams, load_robot
 
 
@@ -106,13 +106,14 @@ class FavbotEnv(Env):
 
     # ----------------------------------------------------------------- dynamics
     def reset_sim(self, rng: jax.Array) -> Sim:
-        k_sc, k_noise, k_cam, k_seed, k_ep = jax.random.split(rng, 5)
+        k_sc, k_noise, k_seed, k_ep = jax.random.split(rng, 4)
         sc = self.generator(k_sc)
-        jb, jc = jax.random.uniform(k_cam, (2,), minval=-1.0, maxval=1.0)
+        z = jax.random.normal(k_noise, (9,))
+        jb, jc = 2.0 * jax.scipy.special.ndtr(z[7:]) - 1.0   # uniform in [-1, 1]
         s = self.cfg.scenario
         cam = self.cam_params.replace(brightness=self.cam_params.brightness + s.brightness_jitter * jb,
                                       contrast=self.cam_params.contrast * (1.0 + s.contrast_jitter * jc))
-        return Sim(pose=sc.pose, noise=dynamics.init_noise(k_noise, sc.robot), robot=sc.robot,
+        return Sim(pose=sc.pose, noise=dynamics.init_noise_from(z[:7], sc.robot), robot=sc.robot,
                    derived=model.derive(sc.robot), cam=cam, targets=sc.targets, move_times=sc.move_times,
                    time=jnp.float32(0.0), energy=jnp.float32(0.0), steps=jnp.int32(0),
                    seed=jax.random.bits(k_seed, (), jnp.uint32), key=k_ep)
@@ -122,7 +123,7 @@ class FavbotEnv(Env):
         return sim.targets[jnp.clip(idx, 0, sim.targets.shape[0] - 1)]
 
     def observe(self, sim: Sim) -> jnp.ndarray:
-        seed = sim.seed + sim.steps.astype(jnp.uint32) * jnp.uint32(0x9E3779B9)
+        seed = fastrng.fmix32(sim.seed + sim.steps.astype(jnp.uint32) * jnp.uint32(0x9E3779B9))
         return camera.render(sim.pose, self.target(sim), sim.cam, seed, self.cam_static)
 
     def _metrics(self, sim: Sim, **extra) -> dict:
@@ -145,11 +146,18 @@ class FavbotEnv(Env):
         """
         cfg = self.cfg
         freq, dur, invalid = self.decode_action(action)
-        key, k_act, k_vis, k_idle, k_next = jax.random.split(sim.key, 5)
-        pose, ns, _ = dynamics.actuate(k_act, sim.pose, sim.noise, freq, dur, sim.robot,
-                                       cfg.n_substeps, sim.derived)
-        vision = jnp.maximum(0.0, cfg.vision_s + cfg.vision_std_s * jax.random.normal(k_vis, ()))
-        ns = dynamics.idle(k_idle, ns, vision, sim.robot)
+        n = cfg.n_substeps
+        # per-step noise from a counter hash of (episode seed, step): the PRNG is the bound
+        # on CPU, so no key is split in the hot path; the key only seeds the next episode
+        z = fastrng.normals(sim.seed, sim.steps, n * dynamics.N_NORMALS + 8)
+        normals = z[:n * dynamics.N_NORMALS].reshape(n, dynamics.N_NORMALS)
+        uniforms = fastrng.uniforms(sim.seed, sim.steps, n, stream=1)[:, None]
+        z_idle, z_vis = z[-8:-1], z[-1]
+        key, k_next = jax.random.split(sim.key)
+        pose, ns, _ = dynamics.actuate_from_draws(sim.pose, sim.noise, freq, dur, sim.robot,
+                                                  normals, uniforms, sim.derived)
+        vision = jnp.maximum(0.0, cfg.vision_s + cfg.vision_std_s * z_vis)
+        ns = dynamics.advance_noise(ns, z_idle, vision, sim.robot)
         power = cfg.mcu_w + cfg.driver_w + cfg.boost_w
         energy = (sim.energy + power * (dur + vision) + cfg.camera_w * vision
                   + piezo_power_w(freq, cfg, sim.robot.rolloff_khz) * dur)

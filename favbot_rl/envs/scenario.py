@@ -32,36 +32,35 @@ class Scenario:
 Generator = Callable[[jax.Array], Scenario]
 
 
-def _place(key, origin_xy, heading, dist_range, bearing_range_rad, facing_jitter_rad):
-    kd, kb, kf = jax.random.split(key, 3)
-    dist = jax.random.uniform(kd, (), minval=dist_range[0], maxval=dist_range[1])
-    bear = jax.random.uniform(kb, (), minval=bearing_range_rad[0], maxval=bearing_range_rad[1])
+def _place(u, origin_xy, heading, dist_range, bearing_range_rad, facing_jitter_rad):
+    """A star placement from three uniforms ``u`` in [0, 1)."""
+    dist = dist_range[0] + (dist_range[1] - dist_range[0]) * u[0]
+    bear = bearing_range_rad[0] + (bearing_range_rad[1] - bearing_range_rad[0]) * u[1]
     ang = heading + bear
     xy = origin_xy + dist * jnp.stack([jnp.cos(ang), jnp.sin(ang)])
-    facing = ang + jnp.pi + facing_jitter_rad * jax.random.uniform(kf, (), minval=-1.0, maxval=1.0)
+    facing = ang + jnp.pi + facing_jitter_rad * (2.0 * u[2] - 1.0)
     return jnp.concatenate([xy, facing[None]])
 
 
 def make_generator(cfg: ScenarioConfig, robot: RobotParams, noise: NoiseConfig) -> Generator:
     """The default generator for ``cfg`` around the nominal ``robot``."""
-    bearing = tuple(jnp.deg2rad(jnp.asarray(b, jnp.float32)) for b in cfg.bearing_deg)
+    bearing = tuple(float(jnp.deg2rad(b)) for b in cfg.bearing_deg)
     jitter = float(jnp.deg2rad(cfg.facing_jitter_deg))
 
     def sample_scenario(key: jax.Array) -> Scenario:
-        k_pose, k_first, k_moves, k_robot = jax.random.split(key, 4)
-        theta = jax.random.uniform(k_pose, (), minval=-jnp.pi, maxval=jnp.pi)
+        k_u, k_robot = jax.random.split(key)
+        u = jax.random.uniform(k_u, (1 + 3 * (cfg.moves + 1),))
+        theta = jnp.pi * (2.0 * u[0] - 1.0)
         pose = jnp.stack([0.0, 0.0, theta]).astype(jnp.float32)
-        first = _place(k_first, pose[:2], theta, cfg.distance_cm, bearing, jitter)
-        targets = [first]
-        for k in jax.random.split(k_moves, cfg.moves):  # static count: a Python loop is fine
+        targets = [_place(u[1:4], pose[:2], theta, cfg.distance_cm, bearing, jitter)]
+        for m in range(cfg.moves):  # static count: a Python loop is fine
             prev = targets[-1]
-            # re-placed around the old star, anywhere: the robot must search again
-            targets.append(_place(k, prev[:2], 0.0, cfg.move_distance_cm, (-jnp.pi, jnp.pi), jnp.pi))
-        # re-placed cards face roughly back towards the previous location
-        targets = jnp.stack(targets)
+            # re-placed around the old star, in any direction: the robot must search again
+            targets.append(_place(u[4 + 3 * m:7 + 3 * m], prev[:2], 0.0, cfg.move_distance_cm,
+                                  (-jnp.pi, jnp.pi), jnp.pi))
         times = cfg.move_every_s * jnp.arange(cfg.moves + 1, dtype=jnp.float32)
         bot = dynamics.perturb(k_robot, robot, noise, cfg.robot_randomization)
-        return Scenario(pose=pose, targets=targets, move_times=times, robot=bot)
+        return Scenario(pose=pose, targets=jnp.stack(targets), move_times=times, robot=bot)
     return sample_scenario
 
 

@@ -35,7 +35,11 @@ class NoiseState:
 
 def init_noise(key: jax.Array, p: RobotParams) -> NoiseState:
     """Draw the noise state from its stationary distribution."""
-    z = jax.random.normal(key, (7,))
+    return init_noise_from(jax.random.normal(key, (7,)), p)
+
+
+def init_noise_from(z: jnp.ndarray, p: RobotParams) -> NoiseState:
+    """The stationary noise state from 7 standard normals ``z``."""
     n = p.noise
     return NoiseState(n.speed_sigma * z[0], n.f0_jitter_sigma * z[1:4], n.mu_jitter_sigma * z[4:7])
 

@@ -60,15 +60,40 @@ def contact_loads(p: RobotParams) -> jnp.ndarray:
 
 
 class Derived(NamedTuple):
-    """Per-episode quantities of ``RobotParams`` that do not depend on the drive."""
-    loads: jnp.ndarray   # (3,) normal-load shares
-    f0_khz: jnp.ndarray  # (K,) resonance frequencies
+    """Per-episode quantities of ``RobotParams`` that do not depend on the drive.
+
+    Computed once per robot (``derive``) so the per-actuation work is only the drive-
+    dependent part: the env carries it in its state.
+    """
+    loads: jnp.ndarray     # (3,) normal-load shares
+    f0_khz: jnp.ndarray    # (K,) resonance frequencies
+    inv_q: jnp.ndarray     # (K,) 1 / Q
+    sin_psi: jnp.ndarray   # (K,)
+    cos_psi: jnp.ndarray   # (K,)
+    amp_mat: jnp.ndarray   # (3, K) |S_ik| g_k: vibration magnitude per contact
+    thr_mat: jnp.ndarray   # (3, K, 2) S_ik g_k (cos phi_k, sin phi_k): signed drive
+    mu: jnp.ndarray        # (3,) friction threshold mu_s n_i
+    speed_k: jnp.ndarray   # () v0 * eta * tilt efficiency
+    weights: jnp.ndarray   # (3,) normalised contact weights of the rigid fit
+    p_bar: jnp.ndarray     # (2,) weighted contact centroid
+    q: jnp.ndarray         # (3, 2) contacts relative to the centroid
+    inertia: jnp.ndarray   # () sum c_i |q_i|^2
 
 
 def derive(p: RobotParams) -> Derived:
     """Compute once per robot (per episode), reuse for every actuation."""
     loads = contact_loads(p)
-    return Derived(loads, mode_frequencies_khz(p, loads))
+    direction = jnp.stack([jnp.cos(p.mode_phi), jnp.sin(p.mode_phi)], axis=-1)      # (K, 2)
+    share_t = p.mode_share.T * p.mode_gain[None, :]                                   # (3, K)
+    c = loads / jnp.sum(loads)
+    p_bar = c @ p.contact_xy
+    q = p.contact_xy - p_bar
+    return Derived(
+        loads=loads, f0_khz=mode_frequencies_khz(p, loads), inv_q=1.0 / p.mode_q,
+        sin_psi=jnp.sin(p.mode_psi), cos_psi=jnp.cos(p.mode_psi),
+        amp_mat=jnp.abs(share_t), thr_mat=share_t[:, :, None] * direction[None], mu=p.mu_s * loads,
+        speed_k=p.speed_scale * p.efficiency * jnp.sin(2.0 * p.tilt_rad) / _REF_TILT_EFF,
+        weights=c, p_bar=p_bar, q=q, inertia=jnp.sum(c * jnp.sum(q ** 2, axis=-1)))
 
 
 def mode_frequencies_khz(p: RobotParams, loads: jnp.ndarray | None = None) -> jnp.ndarray:
@@ -91,13 +116,17 @@ def drive_harmonics(freq_khz: jnp.ndarray, p: RobotParams) -> tuple[jnp.ndarray,
 
 def modal_response(freq_khz, f0_khz, q, psi, p: RobotParams):
     """Amplitude A (K,) and rectified thrust T (K,) of every mode at drive ``freq_khz``."""
+    return _response(freq_khz, f0_khz, 1.0 / q, jnp.sin(psi), jnp.cos(psi), p)
+
+
+def _response(freq_khz, f0_khz, inv_q, sin_psi, cos_psi, p: RobotParams):
     f, w = drive_harmonics(freq_khz, p)
     r = f[:, None] / f0_khz[None, :]                      # (H, K)
     a = 1.0 - r ** 2
-    b = r / q[None, :]
-    den = a ** 2 + b ** 2
-    amp = jnp.sqrt(jnp.sum(w[:, None] ** 2 / den, axis=0))
-    thrust = jnp.sum(w[:, None] * (a * jnp.sin(psi) + b * jnp.cos(psi)) / den, axis=0)
+    b = r * inv_q[None, :]
+    wden = w[:, None] / (a ** 2 + b ** 2)
+    amp = jnp.sqrt(jnp.sum(w[:, None] * wden, axis=0))
+    thrust = jnp.sum(wden * (a * sin_psi + b * cos_psi), axis=0)
     return amp, thrust
 
 
@@ -113,32 +142,25 @@ def contact_state(freq_khz, p: RobotParams, d: Derived | None = None, f0_jitter=
     f0 = d.f0_khz
     if f0_jitter is not None:
         f0 = f0 * (1.0 + p.mode_bristle @ f0_jitter)
-    amp, thrust = modal_response(freq_khz, f0, p.mode_q, p.mode_psi, p)
-    g_amp = p.mode_gain * amp                                   # (K,)
-    g_thr = p.mode_gain * thrust
-    mag = jnp.abs(p.mode_share).T @ g_amp                       # (3,)
-    direction = jnp.stack([jnp.cos(p.mode_phi), jnp.sin(p.mode_phi)], axis=-1)  # (K, 2)
-    drive = p.mode_share.T @ (g_thr[:, None] * direction)       # (3, 2)
-    mu = p.mu_s * d.loads
-    if mu_jitter is not None:
-        mu = mu * (1.0 + mu_jitter)
+    amp, thrust = _response(freq_khz, f0, d.inv_q, d.sin_psi, d.cos_psi, p)
+    mag = d.amp_mat @ amp                                       # (3,) F_i
+    drive = jnp.einsum("ikc,k->ic", d.thr_mat, thrust)          # (3, 2) D_i
+    mu = d.mu if mu_jitter is None else d.mu * (1.0 + mu_jitter)
     excess = p.softness * jax.nn.softplus((mag - mu) / p.softness)
-    tilt_eff = jnp.sin(2.0 * p.tilt_rad) / _REF_TILT_EFF
-    scale = p.speed_scale * p.efficiency * tilt_eff * excess / (mag + _EPS)
+    scale = d.speed_k * excess / (mag + _EPS)
     bounce = p.softness * jax.nn.softplus((mag / d.loads - p.bounce_threshold) / p.softness)
     return drive * scale[:, None], d.loads, bounce
 
 
-def rigid_fit(points, weights, drift):
-    """Weighted least-squares rigid motion (v_x, v_y, omega) of the body origin."""
-    c = weights / jnp.sum(weights)
-    p_bar = c @ points
-    q = points - p_bar
-    w_bar = c @ drift
-    cross = q[:, 0] * drift[:, 1] - q[:, 1] * drift[:, 0]
-    omega = jnp.sum(c * cross) / jnp.sum(c * jnp.sum(q ** 2, axis=-1))
-    v = w_bar - omega * jnp.stack([-p_bar[1], p_bar[0]])
-    return v[0], v[1], omega
+def rigid_fit(d: Derived, drift):
+    """Weighted least-squares rigid motion (v_x, v_y, omega) of the body origin.
+
+    omega = sum c_i (q_i x w_i) / sum c_i |q_i|^2, v = w_bar - omega z x p_bar.
+    """
+    w_bar = d.weights @ drift
+    cross = d.q[:, 0] * drift[:, 1] - d.q[:, 1] * drift[:, 0]
+    omega = jnp.sum(d.weights * cross) / d.inertia
+    return w_bar[0] + omega * d.p_bar[1], w_bar[1] - omega * d.p_bar[0], omega
 
 
 def twist(freq_khz, p: RobotParams, d: Derived | None = None, f0_jitter=None, mu_jitter=None):
@@ -148,8 +170,9 @@ def twist(freq_khz, p: RobotParams, d: Derived | None = None, f0_jitter=None, mu
 
 def twist_and_bounce(freq_khz, p: RobotParams, d: Derived | None = None, f0_jitter=None, mu_jitter=None):
     """Twist (3,) and total contact bounce excess () at drive ``freq_khz``."""
-    drift, loads, bounce = contact_state(jnp.asarray(freq_khz, p.mu_s.dtype), p, d, f0_jitter, mu_jitter)
-    v_t, v_l, omega = rigid_fit(p.contact_xy, loads, drift)
+    d = derive(p) if d is None else d
+    drift, _, bounce = contact_state(jnp.asarray(freq_khz, p.mu_s.dtype), p, d, f0_jitter, mu_jitter)
+    v_t, v_l, omega = rigid_fit(d, drift)
     return jnp.stack([v_t, v_l, omega]), jnp.sum(bounce)
 
 

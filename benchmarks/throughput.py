@@ -1,0 +1,156 @@
+"""Env throughput: the JAX batch vs the numpy/opencv twin, plus the adapters; and a soak run.
+
+    JAX_PLATFORMS=cpu python benchmarks/throughput.py [--steps 64] [--devices 2]
+    JAX_PLATFORMS=cpu python benchmarks/throughput.py --soak 100000000
+
+(a) env steps/s of ``AutoReset(FavbotEnv(), n)`` for n = 1024 and 4096, random actions,
+    the whole rollout inside ``jit`` + ``lax.scan``, uint8 frames, compile time apart; the
+    batch is split over ``--devices`` host devices with ``shard_map`` (one per core);
+(b) the gymnasium VectorEnv and SB3 VecEnv (``benchmarks/adapter_throughput.py``);
+(c) the numpy/opencv twin (numpy physics + opencv camera) as one env in a Python loop.
+The last line is JSON: {"jax_steps_per_s", "reference_steps_per_s", "ratio", ...}.
+``--soak N`` instead runs N steps with randomisation at its extremes and counts NaN/inf in
+observations, rewards and state.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+
+
+def _setup(devices: int) -> None:
+    flag = f"--xla_force_host_platform_device_count={devices}"
+    if flag not in os.environ.get("XLA_FLAGS", ""):
+        os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " " + flag).strip()
+
+
+def make_rollout(env_cfg, n: int, steps: int, devices: int, check_finite: bool = False):
+    """Jitted (key) -> (done count, obs checksum, nonfinite count) over a sharded batch."""
+    import jax
+    import jax.numpy as jnp
+    from jax.sharding import Mesh, PartitionSpec as P
+
+    from favbot_rl.envs.core import FavbotEnv
+    from favbot_rl.envs.wrappers import AutoReset
+
+    local = n // devices
+    env = AutoReset(FavbotEnv(env_cfg), local)
+    nvec = env.env.action_nvec
+
+    def nonfinite(tree):
+        leaves = [x for x in jax.tree_util.tree_leaves(tree) if jnp.issubdtype(x.dtype, jnp.floating)]
+        return sum(jnp.sum(~jnp.isfinite(x)) for x in leaves)
+
+    def roll_local(key):
+        key = jax.random.fold_in(key[0], jax.lax.axis_index("b"))
+        state = env.reset(key)
+
+        def body(carry, k):
+            state, bad = carry
+            a = jax.random.randint(k, (local, len(nvec)), 0, jnp.asarray(nvec))
+            a = a[:, 0] if len(nvec) == 1 else a
+            state = env.step(state, a)
+            if check_finite:
+                bad = bad + nonfinite((state.reward, state.pipeline_state, state.metrics))
+            return (state, bad), state.done.sum()
+        (state, bad), done = jax.lax.scan(body, (state, jnp.int32(0)), jax.random.split(key, steps))
+        return done.sum()[None], state.obs.astype(jnp.uint32).sum()[None], bad[None]
+
+    mesh = Mesh(jax.devices()[:devices], ("b",))
+    sharded = jax.shard_map(roll_local, mesh=mesh, in_specs=P("b"), out_specs=P("b"), check_vma=False)
+    return jax.jit(lambda key: sharded(jnp.stack([key] * devices)))
+
+
+def jax_rate(env_cfg, n: int, steps: int, devices: int) -> tuple[float, float]:
+    import jax
+    roll = make_rollout(env_cfg, n, steps, devices)
+    t0 = time.perf_counter()
+    jax.block_until_ready(roll(jax.random.PRNGKey(0)))
+    compile_s = time.perf_counter() - t0
+    best = 0.0
+    for seed in (1, 2, 3):
+        t0 = time.perf_counter()
+        jax.block_until_ready(roll(jax.random.PRNGKey(seed)))
+        best = max(best, n * steps / (time.perf_counter() - t0))
+    return best, compile_s
+
+
+def reference_rate(seconds: float = 3.0) -> float:
+    """The numpy/opencv twin as one env in a Python loop: physics + camera per step."""
+    import numpy as np
+
+    from favbot_rl import camera_ref
+    from favbot_rl.envs.core import FavbotEnv
+    from favbot_rl.physics import model_np
+
+    env = FavbotEnv()
+    p = model_np.to_numpy(env.nominal)
+    cam = env.cam_params
+    rng = np.random.default_rng(0)
+    pose, ns = np.zeros(3), (0.0, np.zeros(3), np.zeros(3))
+    target = np.array([40.0, 5.0, np.pi])
+    steps, t0 = 0, time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        freq = int(rng.integers(1, 101))
+        pose, ns, _ = model_np.actuate_from_draws(pose, ns, freq, 1.0, p, rng.standard_normal((1, 9)),
+                                                  rng.random((1, 1)))
+        camera_ref.render_np(pose, target, cam, np.uint32(steps), env.cam_static)
+        steps += 1
+    return steps / (time.perf_counter() - t0)
+
+
+def main(argv=None) -> dict:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--steps", type=int, default=64, help="scan length per rollout")
+    ap.add_argument("--devices", type=int, default=2, help="host devices (cores) to shard over")
+    ap.add_argument("--soak", type=int, default=0, help="run this many steps at extreme randomisation")
+    ap.add_argument("--skip-adapters", action="store_true")
+    args = ap.parse_args(argv)
+    _setup(args.devices)
+    from favbot_rl.envs.config import EnvConfig, ScenarioConfig
+
+    if args.soak:
+        extreme = EnvConfig(scenario=ScenarioConfig(robot_randomization=3.0, brightness_jitter=0.3,
+                                                    contrast_jitter=0.5, distance_cm=(5.0, 150.0),
+                                                    bearing_deg=(-180.0, 180.0)),
+                            max_time_s=120.0)
+        import jax
+        n, steps = 4096, 256
+        roll = make_rollout(extreme, n, steps, args.devices, check_finite=True)
+        chunks = max(1, args.soak // (n * steps))
+        bad, done, t0 = 0, 0, time.perf_counter()
+        for c in range(chunks):
+            d, _, b = jax.device_get(roll(jax.random.PRNGKey(1000 + c)))
+            bad += int(b.sum())
+            done += int(d.sum())
+        out = {"soak_steps": chunks * n * steps, "episodes_finished": done, "nonfinite": bad,
+               "seconds": round(time.perf_counter() - t0, 1)}
+        print(json.dumps(out))
+        return out
+
+    res = {}
+    for n in (1024, 4096):
+        rate, comp = jax_rate(EnvConfig(), n, args.steps, args.devices)
+        res[n] = rate
+        print(f"jax batch {n:5d} on {args.devices} device(s): {rate:,.0f} env-steps/s (compile {comp:.1f} s)")
+    ref = reference_rate()
+    print(f"numpy/opencv twin, single env, python loop: {ref:,.1f} env-steps/s")
+    adapters = {}
+    if not args.skip_adapters:
+        sys.path.insert(0, os.path.dirname(__file__))
+        import adapter_throughput
+        adapters = adapter_throughput.main(["--num-envs", "1024", "--steps", "20", "--windows", "3"])
+    best = max(res.values())
+    out = {"jax_steps_per_s": round(best), "reference_steps_per_s": round(ref, 1),
+           "ratio": round(best / ref, 1), "jax_1024": round(res[1024]), "jax_4096": round(res[4096]),
+           "devices": args.devices, **{k: v for k, v in adapters.items() if k.endswith("steps_per_s")}}
+    print(json.dumps(out))
+    return out
+
+
+if __name__ == "__main__":
+    main()
