@@ -55,9 +55,10 @@ def make_generator(cfg: ScenarioConfig, robot: RobotParams, noise: NoiseConfig) 
         targets = [_place(u[1:4], pose[:2], theta, cfg.distance_cm, bearing, jitter)]
         for m in range(cfg.moves):  # static count: a Python loop is fine
             prev = targets[-1]
-            # re-placed around the old star, in any direction: the robot must search again
+            # re-placed around the old star, in any direction (the robot must search again),
+            # the card facing back towards the old location +- facing_jitter_deg
             targets.append(_place(u[4 + 3 * m:7 + 3 * m], prev[:2], 0.0, cfg.move_distance_cm,
-                                  (-jnp.pi, jnp.pi), jnp.pi))
+                                  (-jnp.pi, jnp.pi), jitter))
         times = cfg.move_every_s * jnp.arange(cfg.moves + 1, dtype=jnp.float32)
         bot = dynamics.perturb(k_robot, robot, noise, cfg.robot_randomization)
         return Scenario(pose=pose, targets=jnp.stack(targets), move_times=times, robot=bot)
