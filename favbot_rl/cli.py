@@ -9,11 +9,14 @@ import sys
 #: sub-command name -> module defining ``register(subparsers)``; the module's parser sets
 #: ``func`` (called with the parsed args, returns an exit code or None).
 COMMANDS = {
+    "demo": "favbot_rl.commands.demo",
     "sweep": "favbot_rl.commands.sweep",
     "train-cnn": "favbot_rl.commands.train_cnn",
     "replay": "favbot_rl.commands.replay",
     "calibrate": "favbot_rl.commands.calibrate",
     "export": "favbot_rl.commands.export",
+    "train": "favbot_rl.commands.train",
+    "evaluate": "favbot_rl.commands.evaluate",
 }
 
 

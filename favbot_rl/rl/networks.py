@@ -1,0 +1,56 @@
+"""The actor-critic: a small strided CNN on the 30x40 frame, one categorical head per action
+component (frequency; or frequency x duration, factorised), and a value head.
+
+The convolutions are written as patch extraction + one matmul (``patches`` + ``nn.Dense``):
+on this CPU XLA's native convolution with a single input channel was 2-3x slower in
+training (``benchmarks/train_throughput.py``). The first layer, 4x4 stride 2, is computed as a
+space-to-depth by 2 followed by a 2x2 stride-1 patch: the same linear map, with 4 slices
+instead of 16.
+"""
+
+from __future__ import annotations
+
+import flax.linen as nn
+import jax.numpy as jnp
+
+
+def patches(x: jnp.ndarray, k: int, s: int) -> jnp.ndarray:
+    """``(..., H, W, C) -> (..., Ho, Wo, k*k*C)``: the k x k patches at stride s (VALID)."""
+    h, w = x.shape[-3], x.shape[-2]
+    ho, wo = (h - k) // s + 1, (w - k) // s + 1
+    cols = [x[..., i:i + s * (ho - 1) + 1:s, j:j + s * (wo - 1) + 1:s, :]
+            for i in range(k) for j in range(k)]
+    return jnp.concatenate(cols, axis=-1)
+
+
+def space_to_depth(x: jnp.ndarray) -> jnp.ndarray:
+    """``(..., H, W) -> (..., H/2, W/2, 4)``: each 2x2 block becomes 4 channels."""
+    *batch, h, w = x.shape
+    x = x.reshape(*batch, h // 2, 2, w // 2, 2)
+    return jnp.swapaxes(x, -3, -2).reshape(*batch, h // 2, w // 2, 4)
+
+
+class ActorCritic(nn.Module):
+    """``obs uint8 (..., 30, 40) -> (logits, value)``.
+
+    ``logits`` is a tuple with one ``(..., n)`` array per entry of ``action_nvec``
+    (``(100,)``: frequency; ``(100, 50)``: frequency and duration, independent given the
+    frame); ``value`` is ``(...)``.
+    """
+    action_nvec: tuple[int, ...]
+    channels: tuple[int, int] = (8, 16)
+    hidden: int = 64
+
+    @nn.compact
+    def __call__(self, obs):
+        if obs.shape[-2] % 2 or obs.shape[-1] % 2:
+            raise ValueError(f"ActorCritic needs an even frame size, got {obs.shape[-2:]}")
+        x = obs.astype(jnp.float32) * (1.0 / 255.0)
+        x = nn.relu(nn.Dense(self.channels[0], name="conv1")(patches(space_to_depth(x), 2, 1)))
+        x = nn.relu(nn.Dense(self.channels[1], name="conv2")(patches(x, 3, 2)))
+        x = x.reshape(x.shape[:-3] + (-1,))
+        x = nn.relu(nn.Dense(self.hidden, name="torso")(x))
+        logits = tuple(nn.Dense(n, kernel_init=nn.initializers.orthogonal(0.01), name=f"pi{i}")(x)
+                       for i, n in enumerate(self.action_nvec))
+        value = nn.Dense(1, kernel_init=nn.initializers.orthogonal(1.0), name="value")(x)[..., 0]
+        return logits, value
