@@ -246,7 +246,7 @@ def test_vector_env_to_numpy_with_episode_statistics():
 
 
 def test_vector_env_jax_to_numpy_wrapper(venv):
-    pytest.importorskip("array_api_compat", reason="gymnasium's JaxToNumpy needs gymnasium[jax]")
+    import array_api_compat  # noqa: F401  (a dependency: gymnasium's JaxToNumpy needs it)
     from gymnasium.wrappers.vector import JaxToNumpy
 
     obs, _ = JaxToNumpy(venv).reset(seed=0)
