@@ -17,6 +17,8 @@ COMMANDS = {
     "export": "favbot_rl.commands.export",
     "train": "favbot_rl.commands.train",
     "evaluate": "favbot_rl.commands.evaluate",
+    "policies": "favbot_rl.commands.policies",
+    "compare": "favbot_rl.commands.compare",
 }
 
 

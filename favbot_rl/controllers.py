@@ -36,7 +36,7 @@ from favbot_rl.actuation import CLASS_TO_MODE, ActuationTable, Mode, load_table
 from favbot_rl.envs.config import DURATION_UNIT_S, N_DURATION, N_FREQ
 
 #: controller names the CLI and ``evaluate`` accept.
-CONTROLLERS = ("table", "oracle")
+CONTROLLERS = ("table", "oracle", "policy")
 #: CNN class -> ``Mode`` value (int32[4]), for use inside jit.
 MODE_OF_CLASS = np.array([int(m) for m in CLASS_TO_MODE], np.int32)
 
@@ -48,10 +48,15 @@ class Controller(NamedTuple):
 
     ``params`` is a pytree passed to ``classify`` as a traced argument (the CNN weights, or
     ``None`` for the oracle), so changing weights does not recompile.
+
+    A learned policy (``favbot_rl.policies``) also has ``act(env, state, params, key) ->
+    int32 (..., 2)``, the duration-mode env action it drives directly (no table); its
+    ``classify`` then only records a class per cycle (the true class).
     """
     name: str
     classify: Classifier
     params: Any = None
+    act: Callable | None = None
 
 
 # ---------------------------------------------------------------- CLASSIFIERS
@@ -72,8 +77,10 @@ def oracle_classify(env, state, params, key) -> jnp.ndarray:
     return one(state.pipeline_state)
 
 
-def make_controller(name: str, params: Any = None) -> Controller:
-    """``"table"`` (CNN; ``params`` default: the shipped weights) or ``"oracle"``."""
+def make_controller(name: str, params: Any = None, policy: str | None = None) -> Controller:
+    """``"table"`` (CNN; ``params`` default: the shipped weights), ``"oracle"``, or
+    ``"policy"`` with ``policy`` a shipped policy name or a run directory
+    (``favbot_rl.policies``)."""
     if name == "table":
         if params is None:
             from favbot_rl.vision import cnn_jax
@@ -83,8 +90,12 @@ def make_controller(name: str, params: Any = None) -> Controller:
     if name == "oracle":
         return Controller("oracle", oracle_classify, None)
     if name == "policy":
-        raise ValueError("controller 'policy': no policies yet (learned policies are not "
-                         f"implemented); valid controllers: {list(CONTROLLERS)}")
+        from favbot_rl.policies import policy_controller, shipped_policies
+
+        if policy is None:
+            raise ValueError("controller 'policy' needs a policy (--policy NAME|PATH); shipped "
+                             f"policies: {shipped_policies()}")
+        return policy_controller(policy)[0]
     raise ValueError(f"unknown controller {name!r}; valid controllers: {list(CONTROLLERS)}")
 
 
@@ -122,6 +133,10 @@ def modes_of_classes(classes: jnp.ndarray) -> jnp.ndarray:
 
 def make_policy(controller: Controller, env, table: ActuationTable | str) -> Callable:
     """A pure ``policy(state, key) -> int32 action (..., 2)`` (closes over the table)."""
+    if controller.act is not None:
+        def policy(state, key):
+            return controller.act(env, state, controller.params, key)
+        return policy
     actions = jnp.asarray(table_actions(table))
 
     def policy(state, key):

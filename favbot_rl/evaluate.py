@@ -30,7 +30,7 @@ from favbot_rl.actuation import ActuationTable, Mode, load_table
 from favbot_rl.config import CONFIG_ROOT, load, to_dict
 from favbot_rl.controllers import Controller, make_controller, modes_of_classes, table_actions, \
     turn_reversals
-from favbot_rl.envs.config import EnvConfig, ScenarioConfig
+from favbot_rl.envs.config import DURATION_UNIT_S, EnvConfig, ScenarioConfig
 from favbot_rl.envs.core import FavbotEnv
 
 SCENARIO_GROUP = "scenario"
@@ -120,8 +120,10 @@ def make_rollout(env: FavbotEnv, controller: Controller, episodes: int, max_cycl
 
         def body(carry):
             t, state, active, success, cycles, bufs = carry
-            cls = classify(env, state, params, jax.random.fold_in(k_pol, t))
-            new = step(state, actions[cls])
+            k_t = jax.random.fold_in(k_pol, t)
+            cls = classify(env, state, params, k_t)
+            act = actions[cls] if controller.act is None else controller.act(env, state, params, k_t)
+            new = step(state, act)
             state = _select(active, new, state)
             success = success | (active & (new.metrics["success"] > 0))
             cycles = cycles + active.astype(jnp.int32)
@@ -152,7 +154,7 @@ def _cached_rollout(env_cfg, generator, controller, episodes, max_cycles, record
     """One compiled rollout per (env config, generator, classifier, sizes): tables and CNN
     weights are traced arguments, so Set 1 and Set 2 share a compile."""
     key = (env_cfg, id(generator) if generator is not None else None, controller.classify,
-           episodes, max_cycles, record_frames)
+           controller.act, episodes, max_cycles, record_frames)
     if key not in _ROLLOUTS:
         env = FavbotEnv(env_cfg, generator)
         _ROLLOUTS[key] = (generator, make_rollout(env, controller, episodes, max_cycles, record_frames))
@@ -268,12 +270,19 @@ def evaluate(controller: Controller | str, table: ActuationTable | str, episodes
     actions = table_actions(table)
     sc = load_scenario(scenario)
     env_cfg = dataclasses.replace(env_cfg or EnvConfig(), action_mode="duration", scenario=sc)
-    t_max = default_max_cycles(env_cfg, table) if max_cycles is None else \
+    if controller.act is not None:   # a learned policy: any duration down to 0.1 s
+        from favbot_rl.actuation import ModeSetting
+        short = ModeSetting(1, DURATION_UNIT_S)
+        cap_table = type(table)(straight=short, left=short, right=short, search=short)
+    else:
+        cap_table = table
+    t_max = default_max_cycles(env_cfg, cap_table) if max_cycles is None else \
         _check_int(max_cycles, "max_cycles", 1)
     fn = _cached_rollout(env_cfg, generator, controller, episodes, t_max, record_frames)
     ro = fn(jax.random.PRNGKey(seed), jnp.asarray(actions), controller.params)
     ro = Rollout(*[None if x is None else np.asarray(x) for x in ro])
-    metrics = {"controller": controller.name, "seed": seed, "actuation": table.to_dict(),
+    metrics = {"controller": controller.name, "seed": seed,
+               "actuation": table.to_dict() if controller.act is None else "policy (no table)",
                "scenario": to_dict(sc) if generator is None else "custom generator",
                "max_cycles": t_max, **summarize(episode_stats(ro, env_cfg.success_radius_cm))}
     return (metrics, ro) if return_rollout else metrics

@@ -129,7 +129,10 @@ def test_bad_cnn_weights(tmp_path, capsys):
 def test_policy_export_is_refused_naming_the_value(tmp_path, capsys):
     assert export(tmp_path, "--policy", "chase-v0") == 2
     err = capsys.readouterr().err
-    assert "--policy 'chase-v0': no shipped policy of that name" in err and "none yet" in err
+    from favbot_rl.policies import shipped_policies
+    names = shipped_policies()
+    assert "--policy 'chase-v0': no shipped policy of that name" in err
+    assert all(n in err for n in names) if names else "none yet" in err
     (tmp_path / "runs").mkdir()
     assert export(tmp_path, "--policy", str(tmp_path / "runs")) == 2
     assert f"--policy '{tmp_path / 'runs'}' is not a policy directory" in capsys.readouterr().err

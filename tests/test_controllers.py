@@ -48,9 +48,9 @@ def test_table_longer_than_the_env_duration_range_is_rejected():
 
 
 def test_unknown_and_policy_controllers_are_rejected():
-    with pytest.raises(ValueError, match="no policies yet"):
+    with pytest.raises(ValueError, match="needs a policy"):
         make_controller("policy")
-    with pytest.raises(ValueError, match=r"'table', 'oracle'"):
+    with pytest.raises(ValueError, match=r"'table', 'oracle', 'policy'"):
         make_controller("pid")
 
 

@@ -99,7 +99,7 @@ def test_statistics_helpers():
 def test_evaluate_rejects_bad_input():
     with pytest.raises(ValueError, match="episodes"):
         evaluate("oracle", "set1", 0, 0)
-    with pytest.raises(ValueError, match="no policies yet"):
+    with pytest.raises(ValueError, match="needs a policy"):
         evaluate("policy", "set1", 4, 0)
     with pytest.raises(ValueError, match="moving"):
         load_scenario("nowhere")
@@ -119,7 +119,8 @@ def test_cli_writes_metrics(tmp_path, capsys, static_set1):
     (["--actuation", "set9"], "set2"),
     (["--episodes", "0"], "--episodes"),
     (["--episodes", "-3"], "--episodes"),
-    (["--controller", "policy"], "no policies yet"),
+    (["--controller", "policy"], "--policy"),
+    (["--controller", "policy", "--policy", "nope"], "shipped policies"),
     (["--controller", "mpc"], "oracle"),
     (["--scenario", "lunar"], "static"),
 ])

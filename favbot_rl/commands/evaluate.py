@@ -1,4 +1,6 @@
-"""``favbot-rl evaluate``: the paper's fixed-table controller in closed loop, N episodes batched."""
+"""``favbot-rl evaluate``: a controller in closed loop, N episodes batched: the paper's
+fixed table (CNN or oracle classes), or a learned policy (``--controller policy --policy
+NAME|PATH``: a shipped policy, ``favbot-rl policies``, or a ``favbot-rl train`` run directory)."""
 
 from __future__ import annotations
 
@@ -7,11 +9,16 @@ from pathlib import Path
 
 
 def register(sub) -> None:
-    p = sub.add_parser("evaluate", help="run the table (CNN) or oracle controller for N episodes, "
-                                        "write metrics.json")
+    p = sub.add_parser("evaluate", help="run the table (CNN), oracle or a learned policy for N "
+                                        "episodes, write metrics.json")
     p.add_argument("--controller", default="table",
-                   help="table (CNN + table, the paper's) | oracle (true class + table)")
-    p.add_argument("--actuation", default="set1", help="set1 | set2 | a table YAML path")
+                   help="table (CNN + table, the paper's) | oracle (true class + table) | "
+                        "policy (a learned policy, --policy)")
+    p.add_argument("--policy", default=None, metavar="NAME|PATH",
+                   help="with --controller policy: a shipped policy name (favbot-rl policies) or "
+                        "a run directory of favbot-rl train (its latest checkpoint)")
+    p.add_argument("--actuation", default="set1", help="set1 | set2 | a table YAML path "
+                                                       "(ignored by --controller policy)")
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--scenario", default="static",
@@ -38,17 +45,37 @@ def run(args) -> int:
         raise ValueError(f"--episodes must be an integer >= 1, got {args.episodes}")
     if args.seed < 0:
         raise ValueError(f"--seed must be an integer >= 0, got {args.seed}")
-    controller = make_controller(args.controller)   # ValueError lists the valid names
+    env_cfg, extra = None, {}
+    if args.controller == "policy":
+        from favbot_rl.config import to_dict
+        from favbot_rl.policies import policy_controller, shipped_policies
+
+        if args.policy is None:
+            raise ValueError("--controller policy needs --policy NAME|PATH; shipped policies: "
+                             f"{shipped_policies()}")
+        controller, pol = policy_controller(args.policy)
+        env_cfg = pol.env_cfg        # the env it was trained in (the scenario is --scenario's)
+        extra = {"policy": pol.name, "policy_env_id": pol.cfg.env_id,
+                 "policy_action_mode": pol.env_cfg.action_mode,
+                 "policy_fixed_duration_s": pol.env_cfg.duration_s
+                 if pol.env_cfg.action_mode == "frequency" else None,
+                 "policy_training_scenario": to_dict(pol.env_cfg.scenario)}
+    else:
+        if args.policy is not None:
+            raise ValueError("--policy is only for --controller policy")
+        controller = make_controller(args.controller)   # ValueError lists the valid names
     table = load_table(args.actuation)               # ConfigError (a ValueError) lists set1, set2
     scenario = load_scenario(args.scenario)
     t0 = time.perf_counter()
-    metrics = evaluate(controller, table, args.episodes, args.seed, scenario)
+    metrics = evaluate(controller, table, args.episodes, args.seed, scenario, env_cfg)
+    metrics.update(extra)
     metrics["wall_s_incl_compile"] = time.perf_counter() - t0
-    metrics["actuation_name"] = str(args.actuation)
+    metrics["actuation_name"] = str(args.actuation) if args.controller != "policy" else None
     metrics["scenario_name"] = str(args.scenario)
     path = atomic_write_json(args.out / "metrics.json", metrics)
     sr = metrics["success_rate"]
-    print(f"evaluate {args.controller} / {args.actuation} / {args.scenario}: {args.episodes} episodes "
+    what = controller.name if args.controller == "policy" else f"{args.controller} / {args.actuation}"
+    print(f"evaluate {what} / {args.scenario}: {args.episodes} episodes "
           f"in {metrics['wall_s_incl_compile']:.1f} s (incl. compile) -> {path}")
     print(f"  success {sr['mean']:.3f} [{sr['ci95'][0]:.3f}, {sr['ci95'][1]:.3f}]; mission time "
           f"{_fmt(metrics['mission_time_s'])} s; energy {_fmt(metrics['energy_j'])} J; cycles "

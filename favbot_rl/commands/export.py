@@ -40,6 +40,9 @@ def _policy(value: str) -> None:
     path = Path(value)
     shipped = sorted(p.name for p in SHIPPED_POLICIES.iterdir() if p.is_dir()) \
         if SHIPPED_POLICIES.is_dir() else []
+    if value in shipped:
+        raise ValueError(f"--policy {value!r}: exporting a learned policy as C is not implemented "
+                         "yet (only the CNN: --cnn)")
     if path.is_dir():
         raise ValueError(f"--policy {value!r} is not a policy directory: favbot_rl has no "
                          f"trained-policy format yet, so nothing can be exported from it")

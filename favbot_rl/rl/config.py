@@ -15,6 +15,7 @@ class PPOConfig:
     env_id: str = "favbot/FAVbot-v0"     # registered env id (its env config: envs.registration.ENV_CONFIGS)
     scenario: ScenarioConfig | None = None  # replaces the env config's scenario when given
     max_time_s: float | None = None      # replaces the env config's mission time limit when given
+    reward_time: float | None = None     # replaces the env config's time cost per second when given (shaping)
     seed: int = 0                        # the run's PRNG seed (same seed -> same run)
     total_timesteps: int = 1_000_000     # env steps over the whole run (all envs together)
     num_envs: int = 256                  # parallel envs of the batched env
@@ -60,6 +61,8 @@ class PPOConfig:
                 raise ConfigError(f"ppo.{name} must be >= 0, got {getattr(self, name)!r}")
         if self.max_time_s is not None and not self.max_time_s > 0:
             raise ConfigError(f"ppo.max_time_s must be > 0, got {self.max_time_s!r}")
+        if self.reward_time is not None and not self.reward_time >= 0:
+            raise ConfigError(f"ppo.reward_time must be >= 0, got {self.reward_time!r}")
         if self.batch_size % self.minibatches:
             raise ConfigError(f"ppo.minibatches={self.minibatches} must divide num_envs * num_steps "
                               f"= {self.batch_size}")
@@ -98,4 +101,6 @@ def resolve_env_config(cfg: PPOConfig) -> EnvConfig:
         env_cfg = env_cfg.replace(scenario=cfg.scenario)
     if cfg.max_time_s is not None:
         env_cfg = env_cfg.replace(max_time_s=cfg.max_time_s)
+    if cfg.reward_time is not None:
+        env_cfg = env_cfg.replace(reward_time=cfg.reward_time)
     return env_cfg

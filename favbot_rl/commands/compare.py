@@ -1,0 +1,164 @@
+"""``favbot-rl compare``: the paper's controller against the learned policies, same scenarios.
+
+    favbot-rl compare --out results/compare            # 1,000 episodes each, seed 1000
+
+Every controller runs the same held-out episodes (``favbot_rl.evaluate.evaluate`` with the
+same seed and scenario, so the same start poses, robot perturbations and noise draws per
+episode index), on two robots:
+
+* ``nominal``: ``configs/robot/favbot.yaml`` (the robot the policies were trained on);
+* ``f0-5%``: every resonance shifted by ``--f0-shift`` (default -5 %; each mode's
+  ``calib`` scaled), a robot no policy has seen. (Upward shifts of 3 % or more leave the
+  simulated robot immobile under every controller, paper's included: success 0.)
+
+Controllers: Set 1 and Set 2 (the paper's CNN + table), the oracle (true class + Set 1) and
+every shipped policy (``favbot-rl policies``) or those given with ``--policy``. Writes
+``results.json`` (the full metrics per row), ``results.md`` (success rate, mission time,
+energy, cycles with 95 % CIs) and ``results.png``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from pathlib import Path
+
+
+def register(sub) -> None:
+    p = sub.add_parser("compare", help="Set 1, Set 2, oracle and the shipped policies on the same "
+                                       "held-out episodes, nominal and perturbed robot")
+    p.add_argument("--out", required=True, type=Path, help="output directory")
+    p.add_argument("--episodes", type=int, default=1000)
+    p.add_argument("--seed", type=int, default=1000,
+                   help="evaluation seed (training runs use their own seeds 0, 1, ...)")
+    p.add_argument("--scenario", default="static", help="static | moving | a ScenarioConfig YAML")
+    p.add_argument("--policy", action="append", default=None, metavar="NAME|PATH",
+                   help="policies to compare (repeatable; default: every shipped policy)")
+    p.add_argument("--f0-shift", type=float, default=-0.05,
+                   help="relative resonance shift of the perturbed robot (default -0.05: 5 %% lower; "
+                        "at +3 %% and above the simulated robot no longer moves for any controller)")
+    p.set_defaults(func=run)
+
+
+def perturbed_robot(shift: float, path: Path, base: str = "favbot") -> Path:
+    """Write a robot config with every mode's resonance scaled by ``1 + shift``."""
+    from favbot_rl.config import save
+    from favbot_rl.physics.params import load_robot
+
+    robot = load_robot(base)
+    modes = tuple(dataclasses.replace(m, calib=m.calib * (1.0 + shift)) for m in robot.modes)
+    robot = robot.replace(name=f"{robot.name}_f0x{1.0 + shift:.3f}", modes=modes)
+    save(robot, path)
+    return path
+
+
+def _ci(stat: dict, digits: int) -> str:
+    if stat.get("mean") is None:
+        return "n/a"
+    lo, hi = stat["ci95"]
+    ci = "" if lo is None else f" [{lo:.{digits}f}, {hi:.{digits}f}]"
+    return f"{stat['mean']:.{digits}f}{ci}"
+
+
+def markdown(rows: list[dict], meta: dict) -> str:
+    lines = [f"# favbot-rl compare: {meta['episodes']} episodes per row, scenario "
+             f"`{meta['scenario']}`, seed {meta['seed']}", "",
+             "Success rate with Wilson 95 % CI; mission time (successful episodes), energy and "
+             "cycles as mean [Student-t 95 % CI]. Same episodes (seed) for every row of a robot.", "",
+             "| robot | controller | success | mission time (s) | energy (J) | cycles | vs Set 1 time |",
+             "|---|---|---|---|---|---|---|"]
+    base = {r["robot"]: r for r in rows if r["controller"] == "set1"}
+    for r in rows:
+        m = r["metrics"]
+        t1 = base.get(r["robot"], {}).get("metrics", {}).get("mission_time_s", {}).get("mean")
+        t = m["mission_time_s"]["mean"]
+        rel = f"{100 * (t - t1) / t1:+.1f} %" if t1 and t is not None else "n/a"
+        lines.append(f"| {r['robot']} | {r['label']} | {_ci(m['success_rate'], 3)} | "
+                     f"{_ci(m['mission_time_s'], 1)} | {_ci(m['energy_j'], 1)} | "
+                     f"{_ci(m['cycles'], 1)} | {rel} |")
+    lines += ["", "Regenerate: `" + meta["command"] + "`", ""]
+    return "\n".join(lines)
+
+
+def plot(rows: list[dict], path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    robots = list(dict.fromkeys(r["robot"] for r in rows))
+    labels = list(dict.fromkeys(r["label"] for r in rows))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    width = 0.8 / len(robots)
+    for i, robot in enumerate(robots):
+        sub = {r["label"]: r["metrics"] for r in rows if r["robot"] == robot}
+        x = np.arange(len(labels)) + (i - (len(robots) - 1) / 2) * width
+        for ax, key in zip(axes, ("success_rate", "mission_time_s")):
+            mean = np.array([np.nan if sub.get(lb, {}).get(key, {}).get("mean") is None
+                             else sub[lb][key]["mean"] for lb in labels], float)
+            lo = np.array([sub[lb][key]["ci95"][0] if lb in sub and sub[lb][key]["ci95"][0] is not None
+                           else np.nan for lb in labels], float)
+            hi = np.array([sub[lb][key]["ci95"][1] if lb in sub and sub[lb][key]["ci95"][1] is not None
+                           else np.nan for lb in labels], float)
+            ax.bar(x, mean, width, label=robot,
+                   yerr=np.clip(np.nan_to_num(np.stack([mean - lo, hi - mean])), 0, None), capsize=3)
+    for ax, title in zip(axes, ("success rate (Wilson 95 % CI)", "mission time, s (successful, 95 % CI)")):
+        ax.set_xticks(np.arange(len(labels)))
+        ax.set_xticklabels(labels, rotation=20, ha="right", fontsize=8)
+        ax.set_title(title)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def run(args) -> int:
+    import sys
+
+    from favbot_rl.controllers import make_controller
+    from favbot_rl.envs.config import EnvConfig
+    from favbot_rl.evaluate import evaluate, load_scenario
+    from favbot_rl.io import atomic_write_json, atomic_write_text
+    from favbot_rl.policies import policy_controller, shipped_policies
+
+    if args.episodes < 1:
+        raise ValueError(f"--episodes must be an integer >= 1, got {args.episodes}")
+    if args.seed < 0:
+        raise ValueError(f"--seed must be an integer >= 0, got {args.seed}")
+    if not -0.5 < args.f0_shift < 0.5:
+        raise ValueError(f"--f0-shift must be in (-0.5, 0.5), got {args.f0_shift}")
+    scenario = load_scenario(args.scenario)
+    policies = args.policy if args.policy is not None else shipped_policies()
+    loaded = [policy_controller(p) for p in policies]   # ValueError lists the shipped ones
+    args.out.mkdir(parents=True, exist_ok=True)
+    robot_path = perturbed_robot(args.f0_shift, args.out / "robot_perturbed.yaml")
+    robots = {"nominal": "favbot", f"f0{100 * args.f0_shift:+.0f}%": str(robot_path)}
+    table, oracle = make_controller("table"), make_controller("oracle")
+    rows = []
+    t_all = time.perf_counter()
+    for robot_name, robot in robots.items():
+        entries = [("set1", "Set 1 (paper)", table, "set1", EnvConfig(robot=robot)),
+                   ("set2", "Set 2 (paper)", table, "set2", EnvConfig(robot=robot)),
+                   ("oracle", "oracle + Set 1", oracle, "set1", EnvConfig(robot=robot))]
+        for (ctrl, pol), name in zip(loaded, policies):
+            entries.append((f"policy:{pol.name}", f"PPO {pol.name}", ctrl, "set1",
+                            pol.env_cfg.replace(robot=robot)))
+        for key, label, ctrl, tab, env_cfg in entries:
+            t0 = time.perf_counter()
+            m = evaluate(ctrl, tab, args.episodes, args.seed, scenario, env_cfg)
+            dt = time.perf_counter() - t0
+            rows.append({"robot": robot_name, "controller": key, "label": label, "wall_s": dt,
+                         "metrics": m})
+            print(f"{robot_name:>8} {label:<28} success {m['success_rate']['mean']:.3f}  mission "
+                  f"{_ci(m['mission_time_s'], 1)} s  ({dt:.0f} s)", flush=True)
+    command = ("favbot-rl compare --out " + str(args.out) + f" --episodes {args.episodes} --seed "
+               f"{args.seed} --scenario {args.scenario} --f0-shift {args.f0_shift}"
+               + "".join(f" --policy {p}" for p in (args.policy or [])))
+    meta = {"episodes": args.episodes, "seed": args.seed, "scenario": str(args.scenario),
+            "robots": robots, "f0_shift": args.f0_shift, "policies": policies, "command": command,
+            "wall_s": time.perf_counter() - t_all, "argv": sys.argv[1:]}
+    atomic_write_json(args.out / "results.json", {"meta": meta, "rows": rows})
+    atomic_write_text(args.out / "results.md", markdown(rows, meta))
+    plot(rows, args.out / "results.png")
+    print(f"-> {args.out}/results.json, results.md, results.png ({meta['wall_s']:.0f} s)")
+    return 0

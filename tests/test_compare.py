@@ -1,0 +1,48 @@
+"""``favbot-rl compare``'s pieces (the full comparison is too long for a test): the
+perturbed robot, the markdown table, the plot and bad arguments."""
+
+from __future__ import annotations
+
+import pytest
+
+from favbot_rl import cli
+from favbot_rl.commands.compare import markdown, perturbed_robot, plot
+from favbot_rl.physics.params import load_robot
+
+
+def test_perturbed_robot_shifts_every_resonance(tmp_path):
+    path = perturbed_robot(0.05, tmp_path / "r.yaml")
+    base, shifted = load_robot("favbot"), load_robot(str(path))
+    assert len(base.modes) == len(shifted.modes)
+    for a, b in zip(base.modes, shifted.modes):
+        assert b.calib == pytest.approx(1.05 * a.calib)
+        assert (b.q, b.gain, b.bristle) == (a.q, a.gain, a.bristle)
+
+
+def _metrics(sr, t):
+    stat = lambda m: {"mean": m, "ci95": [m - 1, m + 1]}
+    return {"success_rate": {"mean": sr, "ci95": [sr - 0.01, min(1.0, sr + 0.01)]},
+            "mission_time_s": stat(t), "energy_j": stat(50.0), "cycles": stat(10.0)}
+
+
+def test_markdown_and_plot(tmp_path):
+    rows = [{"robot": "nominal", "controller": "set1", "label": "Set 1", "metrics": _metrics(1.0, 72.0)},
+            {"robot": "nominal", "controller": "policy:x", "label": "PPO x", "metrics": _metrics(0.99, 36.0)}]
+    md = markdown(rows, {"episodes": 10, "scenario": "static", "seed": 1000, "command": "favbot-rl compare"})
+    assert "| nominal | PPO x | 0.990 [0.980, 1.000] | 36.0 [35.0, 37.0]" in md and "-50.0 %" in md
+    plot(rows, tmp_path / "p.png")
+    assert (tmp_path / "p.png").stat().st_size > 1000
+
+
+@pytest.mark.parametrize("argv, needle", [(["--episodes", "0"], "--episodes"),
+                                          (["--f0-shift", "2"], "--f0-shift"),
+                                          (["--policy", "nope"], "shipped policies")])
+def test_bad_arguments_exit_2(tmp_path, capsys, argv, needle):
+    assert cli.main(["compare", "--out", str(tmp_path), *argv]) == 2
+    assert needle in capsys.readouterr().err
+
+
+def test_plot_tolerates_a_ci_end_a_rounding_below_the_mean(tmp_path):
+    m = _metrics(1.0, 72.0)
+    m["success_rate"]["ci95"] = [0.996, 0.9999999999]
+    plot([{"robot": "nominal", "controller": "set1", "label": "Set 1", "metrics": m}], tmp_path / "p.png")
