@@ -1,15 +1,19 @@
 """``favbot-rl demo``: the short end-to-end job of README (CPU, about a minute).
 
 1. the paper's characterisation sweep of the simulated robot (few trials);
-2. the paper's closed loop (CNN + table) with Set 1 and Set 2 on the same static-star
-   scenarios, and the oracle (true bearing) with Set 1;
-3. the comparison printed, metrics.json, a trajectory plot and an animated episode.
+2. on the same static-star scenarios (the star starts out of view): the paper's closed loop
+   (CNN + table) with Set 1 and Set 2, the oracle (true bearing) with Set 1, and the
+   shipped learned policy ``ppo-freq-duration`` (frequency and duration from the frame);
+3. the comparison printed, metrics.json, trajectory plots and animated episodes.
 """
 
 from __future__ import annotations
 
 import time
 from pathlib import Path
+
+#: the shipped learned policy the demo puts beside the paper's controller
+POLICY = "ppo-freq-duration"
 
 
 def register(sub) -> None:
@@ -51,12 +55,17 @@ def run(args) -> int:
           f"at {best_v['freq_khz']} kHz, max |omega| {abs(best_w['omega']):.3f} rad/s at "
           f"{best_w['freq_khz']} kHz, {len(still)} no-motion frequencies")
 
+    from favbot_rl.policies import policy_controller
+
+    policy, loaded = policy_controller(POLICY)
     runs = {}
-    for name, ctrl, table in (("CNN + Set 1", "table", "set1"), ("CNN + Set 2", "table", "set2"),
-                              ("oracle + Set 1", "oracle", "set1")):
-        want_frames = name == "CNN + Set 1"
+    for name, ctrl, table, env_cfg in (("CNN + Set 1", "table", "set1", None),
+                                       ("CNN + Set 2", "table", "set2", None),
+                                       ("oracle + Set 1", "oracle", "set1", None),
+                                       (f"PPO {POLICY}", policy, "set1", loaded.env_cfg)):
+        want_frames = name in ("CNN + Set 1", f"PPO {POLICY}")
         metrics, ro = evaluate(ctrl, table, args.episodes, seed=args.seed, scenario="static",
-                               return_rollout=True, record_frames=want_frames)
+                               env_cfg=env_cfg, return_rollout=True, record_frames=want_frames)
         runs[name] = (metrics, ro)
         print(f"[{time.perf_counter() - t0:5.1f} s] evaluated {name} on {args.episodes} episodes")
     print("closed loop, static star starting out of view (same scenarios for all):")
@@ -64,13 +73,17 @@ def run(args) -> int:
         print(_row(name, m))
     atomic_write_json(out / "metrics.json", {name: m for name, (m, _) in runs.items()})
 
-    m1, ro1 = runs["CNN + Set 1"]
-    _, ro2 = runs["CNN + Set 2"]
-    episode_plots.plot_trajectories(ro1, [0, 1, 2], out / "trajectories_set1.png",
-                                    suptitle="CNN + Set 1, static star")
-    episode_plots.plot_trajectories(ro2, [0, 1, 2], out / "trajectories_set2.png",
-                                    suptitle="CNN + Set 2, same scenarios")
-    frames = episode_plots.episode_gif(ro1, 0, out / "episode_set1.gif")
+    m1, mp = runs["CNN + Set 1"][0], runs[f"PPO {POLICY}"][0]
+    t1, tp = m1["mission_time_s"]["mean"], mp["mission_time_s"]["mean"]
+    if t1 and tp:
+        print(f"learned policy vs the paper's Set 1: success {mp['success_rate']['mean']:.3f} vs "
+              f"{m1['success_rate']['mean']:.3f}, mission time {100 * (tp - t1) / t1:+.1f} %")
+    for name, tag in (("CNN + Set 1", "set1"), ("CNN + Set 2", "set2"), (f"PPO {POLICY}", "policy")):
+        episode_plots.plot_trajectories(runs[name][1], [0, 1, 2], out / f"trajectories_{tag}.png",
+                                        suptitle=f"{name}, static star (same scenarios)")
+    frames = [episode_plots.episode_gif(runs[name][1], 0, out / f"episode_{tag}.gif")
+              for name, tag in (("CNN + Set 1", "set1"), (f"PPO {POLICY}", "policy"))]
     print(f"[{time.perf_counter() - t0:5.1f} s] wrote {out}/: sweep.png, trajectories.png, metrics.json, "
-          f"trajectories_set1.png, trajectories_set2.png, episode_set1.gif ({frames} frames)")
+          f"trajectories_{{set1,set2,policy}}.png, episode_set1.gif ({frames[0]} frames), "
+          f"episode_policy.gif ({frames[1]} frames)")
     return 0
