@@ -94,13 +94,15 @@ def load_ppo_config(name_or_path: str = "ppo_jax", **overrides) -> PPOConfig:
     return dataclasses.replace(cfg, **overrides) if overrides else cfg
 
 
+def env_config_for(env_id: str, **overrides) -> EnvConfig:
+    """The env config of a registered ``env_id`` with the non-None ``overrides`` applied
+    (the training configs' ``scenario``, ``max_time_s``, ``reward_time``)."""
+    env_cfg = load_env_config(ENV_CONFIGS[env_id])
+    given = {k: v for k, v in overrides.items() if v is not None}
+    return env_cfg.replace(**given) if given else env_cfg
+
+
 def resolve_env_config(cfg: PPOConfig) -> EnvConfig:
     """The env config the run trains on: the env id's, with the config's overrides."""
-    env_cfg = load_env_config(ENV_CONFIGS[cfg.env_id])
-    if cfg.scenario is not None:
-        env_cfg = env_cfg.replace(scenario=cfg.scenario)
-    if cfg.max_time_s is not None:
-        env_cfg = env_cfg.replace(max_time_s=cfg.max_time_s)
-    if cfg.reward_time is not None:
-        env_cfg = env_cfg.replace(reward_time=cfg.reward_time)
-    return env_cfg
+    return env_config_for(cfg.env_id, scenario=cfg.scenario, max_time_s=cfg.max_time_s,
+                          reward_time=cfg.reward_time)

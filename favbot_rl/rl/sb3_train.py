@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Literal
 
 from favbot_rl.config import ConfigError, load
-from favbot_rl.envs.config import EnvConfig, ScenarioConfig, load_env_config
+from favbot_rl.envs.config import EnvConfig, ScenarioConfig
 from favbot_rl.envs.registration import ENV_CONFIGS
 
 SB3_ALGOS = ("ppo-sb3", "dqn-sb3")
@@ -134,12 +134,8 @@ def load_sb3_config(name_or_path: str | Path, **overrides) -> SB3Config:
 
 def resolve_env_config(cfg: SB3Config) -> EnvConfig:
     """The env config the run trains on: the env id's, with the config's overrides."""
-    env_cfg = load_env_config(ENV_CONFIGS[cfg.env_id])
-    if cfg.scenario is not None:
-        env_cfg = env_cfg.replace(scenario=cfg.scenario)
-    if cfg.max_time_s is not None:
-        env_cfg = env_cfg.replace(max_time_s=cfg.max_time_s)
-    return env_cfg
+    from favbot_rl.rl.config import env_config_for
+    return env_config_for(cfg.env_id, scenario=cfg.scenario, max_time_s=cfg.max_time_s)
 
 
 def progress_bar_available() -> bool:
