@@ -19,6 +19,7 @@ COMMANDS = {
     "evaluate": "favbot_rl.commands.evaluate",
     "policies": "favbot_rl.commands.policies",
     "compare": "favbot_rl.commands.compare",
+    "ablate": "favbot_rl.commands.ablate",
 }
 
 
