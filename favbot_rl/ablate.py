@@ -396,11 +396,8 @@ def summarize(grid: Grid, out: str | Path) -> dict:
 
 
 def _fmt(stat: dict, digits: int) -> str:
-    if stat.get("mean") is None:
-        return "n/a"
-    lo, hi = stat["ci95"]
-    ci = "" if lo is None else f" [{lo:.{digits}f}, {hi:.{digits}f}]"
-    return f"{stat['mean']:.{digits}f}{ci}"
+    from favbot_rl.evaluate import format_ci
+    return format_ci(stat, digits)
 
 
 def _label(value) -> str:

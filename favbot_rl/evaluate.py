@@ -179,6 +179,15 @@ def mean_ci(x) -> dict:
     return {"mean": mean, "ci95": [mean - half, mean + half], "sd": sd, "n": n}
 
 
+def format_ci(stat: dict, digits: int) -> str:
+    """``mean [lo, hi]`` of a ``mean_ci`` / success-rate dict ("n/a" without a mean)."""
+    if stat.get("mean") is None:
+        return "n/a"
+    lo, hi = stat["ci95"]
+    ci = "" if lo is None else f" [{lo:.{digits}f}, {hi:.{digits}f}]"
+    return f"{stat['mean']:.{digits}f}{ci}"
+
+
 def wilson_ci(k: int, n: int, z: float = 1.959963984540054) -> list[float]:
     """Wilson score 95 % interval of a proportion k / n."""
     if n == 0:

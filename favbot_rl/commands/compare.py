@@ -53,11 +53,8 @@ def perturbed_robot(shift: float, path: Path, base: str = "favbot") -> Path:
 
 
 def _ci(stat: dict, digits: int) -> str:
-    if stat.get("mean") is None:
-        return "n/a"
-    lo, hi = stat["ci95"]
-    ci = "" if lo is None else f" [{lo:.{digits}f}, {hi:.{digits}f}]"
-    return f"{stat['mean']:.{digits}f}{ci}"
+    from favbot_rl.evaluate import format_ci
+    return format_ci(stat, digits)
 
 
 def markdown(rows: list[dict], meta: dict) -> str:

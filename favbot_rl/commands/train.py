@@ -40,6 +40,20 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
+def _common_overrides(args, env_configs) -> dict:
+    """Checks shared by every trainer; the --timesteps / --seed overrides of the config."""
+    if args.env is not None and args.env not in env_configs:
+        raise ValueError(f"--env {args.env!r} is not one of {sorted(env_configs)}")
+    if args.timesteps is not None and args.timesteps < 1:
+        raise ValueError(f"--timesteps must be >= 1, got {args.timesteps}")
+    overrides = {}
+    if args.timesteps is not None:
+        overrides["total_timesteps"] = args.timesteps
+    if args.seed is not None:
+        overrides["seed"] = args.seed
+    return overrides
+
+
 def resolve(args):
     """(PPOConfig, run directory, resume?) from the parsed arguments; ValueError on bad input."""
     from favbot_rl.envs.registration import ENV_CONFIGS
@@ -51,15 +65,7 @@ def resolve(args):
         raise ValueError(f"--algo {args.algo!r} is not one of {list(ALGOS)}")
     if args.algo != "ppo-jax":
         raise ValueError(f"--algo {args.algo!r} is not handled by the JAX trainer")
-    if args.env is not None and args.env not in ENV_CONFIGS:
-        raise ValueError(f"--env {args.env!r} is not one of {sorted(ENV_CONFIGS)}")
-    if args.timesteps is not None and args.timesteps < 1:
-        raise ValueError(f"--timesteps must be >= 1, got {args.timesteps}")
-    overrides = {}
-    if args.timesteps is not None:
-        overrides["total_timesteps"] = args.timesteps
-    if args.seed is not None:
-        overrides["seed"] = args.seed
+    overrides = _common_overrides(args, ENV_CONFIGS)
 
     if args.resume is not None:
         out = args.resume
@@ -95,15 +101,7 @@ def resolve_sb3(args):
     from favbot_rl.envs.registration import ENV_CONFIGS
     from favbot_rl.rl import sb3_train
 
-    if args.env is not None and args.env not in ENV_CONFIGS:
-        raise ValueError(f"--env {args.env!r} is not one of {sorted(ENV_CONFIGS)}")
-    if args.timesteps is not None and args.timesteps < 1:
-        raise ValueError(f"--timesteps must be >= 1, got {args.timesteps}")
-    overrides = {}
-    if args.timesteps is not None:
-        overrides["total_timesteps"] = args.timesteps
-    if args.seed is not None:
-        overrides["seed"] = args.seed
+    overrides = _common_overrides(args, ENV_CONFIGS)
     if args.resume is not None:
         out = args.resume
         if args.out is not None and args.out.resolve() != out.resolve():
