@@ -1,6 +1,6 @@
 """Export small feed-forward networks to ONE self-contained C99 header (float32 + int8).
 
-A tuple of layer specs (``Conv2d`` valid/stride 1, ``MaxPool2`` floor mode, ``ReLU``,
+A tuple of layer specs (``Conv2d`` valid, any stride, ``MaxPool2`` floor mode, ``ReLU``,
 ``Flatten`` in torch (C, H, W) order, ``Dense``) and a torch state dict give a header with
 generic kernels (shapes are arguments), the weights, static buffers, and two entry points
 returning the arg-max class: ``<p>_predict`` (float32) and ``<p>_predict_q8``: int8
@@ -10,8 +10,8 @@ ReLU; int8 otherwise), int32 biases and accumulators, requantised by one float m
 per channel (the nRF52840's Cortex-M4F has an FPU) rounding half up; the last layer is
 dequantised to float logits. Inputs: ``"u8"`` frames (the float net sees ``value / 255``)
 or ``"f32"`` vectors (a policy's observation). ``forward(net, x, q8)`` mirrors the C code
-in numpy (the int8 path bit-exactly, up to ``expf``). A policy exporter is one more layer
-tuple through ``export_network``. A program pays only for the entry point it calls:
+in numpy (the int8 path bit-exactly, up to ``expf``). ``export_policy`` is one more layer
+tuple through ``build_network``. A program pays only for the entry point it calls:
 unused static inline code, and the data only it uses, are dropped by the compiler.
 """
 
@@ -34,13 +34,14 @@ NRF52840_RAM_BYTES = 256 * 1024      #: nRF52840 RAM (256 KB)
 # LAYER SPECS
 @dataclasses.dataclass(frozen=True)
 class Layer:
-    """"conv" (valid, stride 1; weight (OC, IC, K, K)), "dense" (weight (OUT, IN) as
+    """"conv" (valid, ``stride``; weight (OC, IC, K, K)), "dense" (weight (OUT, IN) as
     torch.nn.Linear), "pool" (2x2 max, stride 2, floor), "relu" (fused into a directly
     preceding conv/dense), "flatten" ((C, H, W) -> C*H*W, torch order; free in C).
     ``name``: the state-dict prefix of a conv/dense layer's ``weight`` and ``bias``."""
 
     kind: str
     name: str = ""
+    stride: int = 1                 # conv only
 
 
 Conv2d = functools.partial(Layer, "conv")
@@ -65,6 +66,7 @@ class Op:
     in_shape: tuple[int, ...]
     out_shape: tuple[int, ...]
     relu: bool = False              # fused ReLU (conv/dense)
+    stride: int = 1                 # conv
     w: np.ndarray | None = None     # float32 weights, torch layout
     b: np.ndarray | None = None     # float32 bias
     wq: np.ndarray | None = None    # int8 weights acting on the input codes, scale ws[o]
@@ -104,16 +106,17 @@ def _plan(layers: Sequence[Layer], params: Mapping[str, np.ndarray], shape: tupl
             if not set(keys) <= set(params):
                 raise ValueError(f"state dict lacks {keys}; it has {sorted(params)}")
             w, b = (np.asarray(params[k], np.float32) for k in keys)
-            fits = (len(shape) == 3 and w.ndim == 4 and w.shape[2] == w.shape[3]) \
-                if kind == "conv" else (len(shape) == 1 and w.ndim == 2)
+            s = int(layer.stride)
+            fits = (len(shape) == 3 and w.ndim == 4 and w.shape[2] == w.shape[3] <= min(shape[1:])
+                    and s >= 1) if kind == "conv" else (len(shape) == 1 and w.ndim == 2 and s == 1)
             if not fits or w.shape[1] != shape[0] or b.shape != w.shape[:1] \
                     or not (np.isfinite(w).all() and np.isfinite(b).all()):
                 raise ValueError(f"{layer.name}: weight {w.shape} bias {b.shape} must be finite "
                                  f"and fit input {shape} (Conv2d takes (C, H, W); Dense a flat "
                                  f"input: add Flatten)")
             out = (w.shape[0],) if kind == "dense" else \
-                (w.shape[0], shape[1] - w.shape[2] + 1, shape[2] - w.shape[3] + 1)
-            ops.append(Op(kind, layer.name, shape, out, w=w, b=b))
+                (w.shape[0], (shape[1] - w.shape[2]) // s + 1, (shape[2] - w.shape[3]) // s + 1)
+            ops.append(Op(kind, layer.name, shape, out, stride=s, w=w, b=b))
         elif kind in ("relu", "flatten") or (kind == "pool" and len(shape) == 3):
             out = {"relu": shape, "flatten": (int(np.prod(shape)),)}.get(kind) \
                 or (shape[0], shape[1] // 2, shape[2] // 2)
@@ -135,6 +138,7 @@ def _linear(op: Op, x: np.ndarray, w: np.ndarray) -> np.ndarray:
         return x.reshape(len(x), -1) @ w2
     k = w.shape[2]
     win = np.lib.stride_tricks.sliding_window_view(x, (k, k), axis=(2, 3))  # N,C,OH,OW,K,K
+    win = win[:, :, ::op.stride, ::op.stride]
     win = win.transpose(0, 2, 3, 1, 4, 5).reshape(len(x), *win.shape[2:4], -1)
     return (win @ w2).transpose(0, 3, 1, 2)
 
@@ -231,14 +235,14 @@ static inline int32_t PFX_sat(float y, float lo, float hi) {   /* round half up,
 }
 #define PFX_DEFINE_LINEAR(SUF, TI, TW, TB, ACC, TO, STORE)                               \
 static inline void PFX_conv2d_##SUF(const TI *in, int ic, int ih, int iw, const TW *w,  \
-        const TB *b, const float *m, int oc, int k, int relu, TO *out) {               \
-    int oh = ih - k + 1, ow = iw - k + 1, o, c, y, x, i, j;                            \
+        const TB *b, const float *m, int oc, int k, int s, int relu, TO *out) {        \
+    int oh = (ih - k) / s + 1, ow = (iw - k) / s + 1, o, c, y, x, i, j;                \
     (void)m; (void)relu;                                                               \
     for (o = 0; o < oc; ++o) for (y = 0; y < oh; ++y) for (x = 0; x < ow; ++x) {       \
         ACC acc = b[o];                                                                \
         for (c = 0; c < ic; ++c) for (i = 0; i < k; ++i) for (j = 0; j < k; ++j)      \
             acc += (ACC)w[((o * ic + c) * k + i) * k + j]                              \
-                   * (ACC)in[(c * ih + y + i) * iw + x + j];                           \
+                   * (ACC)in[(c * ih + s * y + i) * iw + s * x + j];                   \
         out[(o * oh + y) * ow + x] = STORE;                                            \
     }                                                                                  \
 }                                                                                      \
@@ -339,7 +343,7 @@ def _predict(net: Network, p: str, q8: bool, softmax: bool) -> str:
         kern += (f"_{op.qin}{op.qout}" if op.kind in _LINEAR else f"_{op.qin}") if q8 else "_f32"
         lin = [f"{n}_w_{suf}", f"{n}_b_{suf}", f"{n}_m_q8" if q8 else "NULL"]
         if op.kind == "conv":
-            args = [*c, *lin, op.out_shape[0], op.w.shape[2], int(op.relu), z]
+            args = [*c, *lin, op.out_shape[0], op.w.shape[2], op.stride, int(op.relu), z]
         elif op.kind == "dense":
             args = [c[0], *lin, op.out_shape[0], int(op.relu),
                     *(["NULL", "logits"] if dst == -2 else [z, "NULL"])]
@@ -359,6 +363,7 @@ def emit_header(net: Network, prefix: str, softmax: bool = True) -> str:
         raise ValueError(f"prefix {prefix!r} is not a C identifier")
     guard = prefix.upper() + "_H"
     desc = "\n".join(f" *   {op.kind:7s} {op.name:7s} {op.in_shape} -> {op.out_shape}"
+                     + (f" stride {op.stride}" if op.stride > 1 else "")
                      + (" + ReLU" if op.relu else "") + f"  [{op.qin} -> {op.qout}]"
                      for op in net.ops)
     parts = [f"/* {prefix}: generated by favbot_rl.export_c -- do not edit.\n"

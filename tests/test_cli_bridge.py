@@ -1,4 +1,5 @@
-"""``favbot-rl export``: the CNN as one C99 header + footprint; ``--policy`` refuses clearly."""
+"""``favbot-rl export``: the CNN as one C99 header + footprint; a bad ``--policy`` is refused
+clearly (the policy export itself: tests/test_export_policy.py)."""
 
 import json
 import re
@@ -126,7 +127,7 @@ def test_bad_cnn_weights(tmp_path, capsys):
     assert not (tmp_path / "out" / "favbot_cnn.h").exists()
 
 
-def test_policy_export_is_refused_naming_the_value(tmp_path, capsys):
+def test_bad_policy_is_refused_naming_the_value(tmp_path, capsys):
     assert export(tmp_path, "--policy", "chase-v0") == 2
     err = capsys.readouterr().err
     from favbot_rl.policies import shipped_policies

@@ -207,6 +207,29 @@ def test_generic_network_f32_input(tmp_path):
     assert (cls_q == ref.argmax(1)).mean() > 0.95
 
 
+@needs_cc
+def test_strided_conv_matches_torch(tmp_path):
+    """Conv2d(stride=s): the numpy mirror and the C kernels against torch."""
+    torch.manual_seed(2)
+    conv1, conv2 = nn.Conv2d(1, 3, 4, stride=2), nn.Conv2d(3, 4, 3, stride=3)
+    fc = nn.Linear(4 * 4 * 6, 5)
+    layers = (E.Conv2d("c1", stride=2), E.ReLU(), E.Conv2d("c2", stride=3), E.Flatten(),
+              E.Dense("fc"))
+    sd = {**{f"c1.{k}": v for k, v in conv1.state_dict().items()},
+          **{f"c2.{k}": v for k, v in conv2.state_dict().items()},
+          **{f"fc.{k}": v for k, v in fc.state_dict().items()}}
+    imgs = random_frames(200, 11)
+    net = E.build_network(layers, sd, (1, 30, 40), imgs)
+    assert [op.out_shape for op in net.ops if op.kind == "conv"] == [(3, 14, 19), (4, 4, 6)]
+    with torch.no_grad():
+        x = torch.from_numpy(imgs.astype(np.float32) / 255.0).unsqueeze(1)
+        ref = fc(torch.flatten(conv2(F.relu(conv1(x))), 1)).numpy()
+    np.testing.assert_allclose(E.forward(net, imgs), ref, atol=1e-5)
+    out = run_c(tmp_path, E.emit_header(net, "s", softmax=False), "s", imgs, 5)
+    assert np.abs(out["f32"][1] - ref).max() < 1e-4
+    assert np.abs(out["q8"][1] - E.forward(net, imgs, q8=True)).max() < 1e-5 * np.abs(ref).max()
+
+
 def test_sources_and_errors(tmp_path):
     from safetensors.torch import save_file
 
