@@ -57,6 +57,8 @@ def _coerce(value: Any, tp: Any, where: str) -> Any:
                 return _coerce(value, arg, where)
             except ConfigError as exc:
                 errors.append(str(exc))
+        if len(errors) == 1:   # ``X | None``: X's own message (a Literal's lists its choices)
+            raise ConfigError(f"{errors[0]} (or null)")
         raise ConfigError(f"{where}: {value!r} matches none of {[_type_name(a) for a in args]}")
     if origin is tuple:
         args = get_args(tp)

@@ -120,6 +120,12 @@ def table_actions(table: ActuationTable | str) -> np.ndarray:
     return np.stack([k, j], axis=-1).astype(np.int32)
 
 
+def mode_actions(table: ActuationTable | str) -> np.ndarray:
+    """int32 (4, 2): ``table_actions`` reordered by ``Mode`` (STRAIGHT, LEFT, RIGHT, SEARCH),
+    the duration-mode env action of each ``modes`` action."""
+    return table_actions(table)[[CLASS_TO_MODE.index(m) for m in Mode]]
+
+
 def actions_of_classes(actions: jnp.ndarray, classes: jnp.ndarray) -> jnp.ndarray:
     """Env actions (..., 2) of CNN classes (...), from ``table_actions``' (4, 2) array."""
     return jnp.asarray(actions)[classes]

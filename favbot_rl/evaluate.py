@@ -93,6 +93,9 @@ def make_rollout(env: FavbotEnv, controller: Controller, episodes: int, max_cycl
     classify = controller.classify
     step = jax.vmap(env.step)
 
+    def frames_of(state):   # the camera frames, whatever the observation
+        return state.obs if env.cfg.observation == "pixels" else jax.vmap(env.frame)(state.pipeline_state)
+
     def rollout(key, actions, params):
         k_reset, k_pol = jax.random.split(key)
         state = jax.vmap(env.reset)(jax.random.split(k_reset, n))
@@ -109,8 +112,8 @@ def make_rollout(env: FavbotEnv, controller: Controller, episodes: int, max_cycl
                 "classes": jnp.full((n, t_max), -1, jnp.int32),
                 "freq_khz": jnp.zeros((n, t_max)), "duration_s": jnp.zeros((n, t_max))}
         if record_frames:
-            bufs["frames"] = jnp.zeros((n, t_max + 1) + env.observation_size, jnp.uint8) \
-                .at[:, 0].set(state.obs)
+            bufs["frames"] = jnp.zeros((n, t_max + 1, env.cam_static.rows, env.cam_static.cols),
+                                       jnp.uint8).at[:, 0].set(frames_of(state))
         carry0 = (jnp.int32(0), state, jnp.ones((n,), bool), jnp.zeros((n,), bool),
                   jnp.zeros((n,), jnp.int32), bufs)
 
@@ -136,7 +139,7 @@ def make_rollout(env: FavbotEnv, controller: Controller, episodes: int, max_cycl
             for name, val in (("pose", pose), ("target", tgt), ("time_s", time), ("distance_cm", dist)):
                 bufs[name] = bufs[name].at[:, t + 1].set(val)
             if record_frames:
-                bufs["frames"] = bufs["frames"].at[:, t + 1].set(state.obs)
+                bufs["frames"] = bufs["frames"].at[:, t + 1].set(frames_of(state))
             active = active & (new.done == 0)
             return t + 1, state, active, success, cycles, bufs
 
@@ -268,7 +271,9 @@ def evaluate(controller: Controller | str, table: ActuationTable | str, episodes
     ``"set1"`` / ``"set2"`` / a YAML path; ``scenario``: a name under
     ``configs/scenario/``, a YAML path or a ``ScenarioConfig`` (ignored if ``generator``, a
     hand-built ``(key) -> Scenario``, is given); ``env_cfg``: defaults to ``EnvConfig()``,
-    its ``action_mode`` is set to ``"duration"`` and its scenario to ``scenario``. With
+    its ``action_mode`` is set to ``"duration"`` and its scenario to ``scenario`` (and, for
+    the table / oracle controllers, its ``observation`` to ``"pixels"``; a learned policy
+    keeps the observation it was trained on). With
     ``return_rollout`` also returns the ``Rollout`` (numpy) for plots.
     """
     episodes = _check_int(episodes, "episodes", 1)
@@ -279,6 +284,8 @@ def evaluate(controller: Controller | str, table: ActuationTable | str, episodes
     actions = table_actions(table)
     sc = load_scenario(scenario)
     env_cfg = dataclasses.replace(env_cfg or EnvConfig(), action_mode="duration", scenario=sc)
+    if controller.act is None:   # the table controllers read the camera frame
+        env_cfg = env_cfg.replace(observation="pixels")
     if controller.act is not None:   # a learned policy: any duration down to 0.1 s
         from favbot_rl.actuation import ModeSetting
         short = ModeSetting(1, DURATION_UNIT_S)

@@ -1,7 +1,8 @@
 """Trained policies as controllers: a run directory of ``favbot-rl train`` or a shipped policy.
 
 A policy is the JAX PPO's ``ActorCritic`` acting greedily (the most likely action of each
-head) on the env's 30x40 frame. Two sources, one loader (``load_policy``):
+head) on the env's observation (the 30x40 frame, or the ``class`` / ``bearing`` vector its
+env config names). Two sources, one loader (``load_policy``):
 
 * a **run directory** (``favbot-rl train --out DIR``): ``config.yaml`` (the ``PPOConfig``),
   ``env_config.yaml`` and ``checkpoints/`` (the latest checkpoint's params are used; or
@@ -14,7 +15,8 @@ head) on the env's 30x40 frame. Two sources, one loader (``load_policy``):
 Whatever head the policy has, its action becomes the ``duration``-mode env action ``(k, j)``
 that ``favbot_rl.evaluate`` drives: a frequency+duration head gives ``(k, j)`` directly; a
 frequency-only head gives ``k`` with ``j`` from the policy's env config ``duration_s`` (its
-fixed actuation time); a flat head (``Discrete(5000)``) gives ``divmod(a, 50)``.
+fixed actuation time); a flat head (``Discrete(5000)``) gives ``divmod(a, 50)``; a modes
+head (``Discrete(4)``) gives the (frequency, duration) of that mode in its ``modes_table``.
 """
 
 from __future__ import annotations
@@ -47,12 +49,18 @@ def shipped_policies() -> list[str]:
 
 
 def _network(cfg, env_cfg):
-    from favbot_rl.envs.config import N_DURATION, N_FREQ
-    from favbot_rl.rl.networks import ActorCritic
+    from favbot_rl.rl.networks import make_network
 
-    nvec = {"frequency": (N_FREQ,), "duration": (N_FREQ, N_DURATION),
-            "duration_flat": (N_FREQ * N_DURATION,)}[env_cfg.action_mode]
-    return ActorCritic(action_nvec=nvec, channels=tuple(cfg.channels), hidden=cfg.hidden)
+    return make_network(cfg, env_cfg)
+
+
+def _obs_template(env_cfg) -> jnp.ndarray:
+    """A batch of one zero observation of the env config's kind (for param shapes)."""
+    if env_cfg.observation == "pixels":
+        return jnp.zeros((1, 30, 40), jnp.uint8)
+    from favbot_rl.envs.config import OBS_VECTOR_SIZE
+
+    return jnp.zeros((1, OBS_VECTOR_SIZE[env_cfg.observation]), jnp.float32)
 
 
 def _load_configs(directory: Path):
@@ -88,7 +96,7 @@ def load_policy(name_or_path: str | Path) -> LoadedPolicy:
                          f"(config.yaml + checkpoints/); shipped policies: {shipped_policies()}")
     cfg, env_cfg = _load_configs(directory)
     network = _network(cfg, env_cfg)
-    obs = jnp.zeros((1, 30, 40), jnp.uint8)
+    obs = _obs_template(env_cfg)
     params_t = jax.eval_shape(network.init, jax.random.PRNGKey(0), obs)
     if shipped:
         params, _ = checkpoint.restore(directory / "params", params_t)
@@ -110,8 +118,9 @@ def load_policy(name_or_path: str | Path) -> LoadedPolicy:
 
 
 def greedy_env_action(network, env_cfg):
-    """``act(params, obs uint8 (..., 30, 40)) -> int32 (..., 2)``: the greedy duration-mode
-    action ``(k, j)`` of ``network``, whatever its head."""
+    """``act(params, obs (..., *obs_shape)) -> int32 (..., 2)``: the greedy duration-mode
+    action ``(k, j)`` of ``network``, whatever its head (a ``modes`` head: the setting of
+    that mode in the policy's ``modes_table``)."""
     from favbot_rl.envs.config import DURATION_UNIT_S, N_DURATION
 
     mode = env_cfg.action_mode
@@ -119,10 +128,19 @@ def greedy_env_action(network, env_cfg):
     if mode == "frequency" and not 0 <= j_fixed < N_DURATION:
         raise ValueError(f"frequency-only policy: its env's duration_s {env_cfg.duration_s} s is "
                          f"outside the duration action range 0.1..{N_DURATION * DURATION_UNIT_S:.1f} s")
+    mode_actions = None
+    if mode == "modes":
+        from favbot_rl.actuation import Mode
+        from favbot_rl.controllers import mode_actions as table_mode_actions
+
+        mode_actions = jnp.asarray(table_mode_actions(env_cfg.modes_table))
+        assert mode_actions.shape == (len(Mode), 2)
 
     def act(params, obs):
         logits, _ = network.apply(params, obs)
         a = [jnp.argmax(lg, axis=-1).astype(jnp.int32) for lg in logits]
+        if mode == "modes":
+            return mode_actions[a[0]]
         if mode == "duration":
             k, j = a
         elif mode == "duration_flat":

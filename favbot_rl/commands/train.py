@@ -19,7 +19,7 @@ from pathlib import Path
 ALGOS = ("ppo-jax", "ppo-sb3", "dqn-sb3")
 #: default train config per env id for --algo ppo-jax
 DEFAULT_CONFIGS = {"favbot/FAVbot-v0": "ppo_jax", "favbot/FAVbotDuration-v0": "ppo_jax_duration",
-                   "favbot/FAVbotDurationFlat-v0": "ppo_jax"}
+                   "favbot/FAVbotDurationFlat-v0": "ppo_jax", "favbot/FAVbotModes-v0": "ppo_jax"}
 
 
 def register(sub) -> None:

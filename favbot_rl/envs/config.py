@@ -3,14 +3,26 @@
 from __future__ import annotations
 
 import dataclasses
-from typing import Literal
+from typing import Literal, get_args
+
+import numpy as np
 
 from favbot_rl.config import ConfigError, load
 
-ActionMode = Literal["frequency", "duration", "duration_flat"]
+ActionMode = Literal["frequency", "duration", "duration_flat", "modes"]
+#: what the policy sees: the camera frame, the paper's CNN's class probabilities on it, or the
+#: privileged true bearing / visibility / distance of the star (``FavbotEnv.observe``)
+Observation = Literal["pixels", "class", "bearing"]
 N_FREQ = 100        # actions k -> (k + 1) kHz
 N_DURATION = 50     # duration index j -> (j + 1) x 100 ms (the firmware's unit)
+N_MODES = 4         # modes action i -> actuation.Mode(i): STRAIGHT, LEFT, RIGHT, SEARCH
 DURATION_UNIT_S = 0.1
+#: choices per action component of each action mode
+ACTION_NVEC = {"frequency": (N_FREQ,), "duration": (N_FREQ, N_DURATION),
+               "duration_flat": (N_FREQ * N_DURATION,), "modes": (N_MODES,)}
+#: length of the float32 vector observations (``observation`` "class" and "bearing")
+OBS_VECTOR_SIZE = {"class": 4, "bearing": 4}
+OBS_CHOICES = get_args(Observation)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -48,8 +60,10 @@ class EnvConfig:
     """One env step = one control cycle: actuate, then the vision pipeline runs (vibration off)."""
     robot: str = "favbot"                 # robot config name or YAML path
     camera: str = "default"               # camera config name or YAML path
-    action_mode: ActionMode = "frequency"  # Discrete(100) | MultiDiscrete([100, 50]) | Discrete(5000)
+    action_mode: ActionMode = "frequency"  # Discrete(100) | MultiDiscrete([100, 50]) | Discrete(5000) | Discrete(4)
     duration_s: float = 1.0               # actuation duration of the frequency-only action
+    modes_table: str = "set1"             # action_mode "modes": the actuation table (configs/actuation/ or YAML)
+    observation: Observation = "pixels"   # uint8 (30, 40) frame | float32 (4,) CNN probs | float32 (4,) bearing
     n_substeps: int = 1                   # pose sub-steps per actuation (noise per sub-step)
     vision_s: float = 3.59                # vision pipeline time (paper: 3.59 +- 0.12 s)
     vision_std_s: float = 0.12
@@ -70,6 +84,11 @@ class EnvConfig:
     scenario: ScenarioConfig = ScenarioConfig()
 
     def __post_init__(self):
+        for name, choices in (("action_mode", ACTION_NVEC), ("observation", OBS_CHOICES)):
+            if getattr(self, name) not in choices:  # direct construction (YAML: the Literal)
+                raise ConfigError(f"env.{name} {getattr(self, name)!r} is not one of {list(choices)}")
+        if self.action_mode == "modes":
+            self.modes_arrays()  # ConfigError naming the table and the valid ones
         positive = ("duration_s", "vision_s", "success_radius_cm", "max_time_s", "battery_v",
                     "battery_mah", "piezo_nf")
         for name in positive:
@@ -82,6 +101,21 @@ class EnvConfig:
         units = self.duration_s / DURATION_UNIT_S
         if abs(units - round(units)) > 1e-6:
             raise ConfigError(f"env.duration_s must be a multiple of 0.1 s, got {self.duration_s}")
+
+    def modes_arrays(self):
+        """``(freq_khz float32 (4,), duration_s float32 (4,))`` of ``modes_table`` in
+        ``actuation.Mode`` order (STRAIGHT, LEFT, RIGHT, SEARCH): the ``modes`` actions."""
+        from favbot_rl.actuation import Mode, load_table
+
+        if not isinstance(self.modes_table, str):
+            raise ConfigError(f"env.modes_table must be a table name or YAML path, got {self.modes_table!r}")
+        try:
+            table = load_table(self.modes_table)
+        except (ConfigError, OSError) as exc:
+            raise ConfigError(f"env.modes_table {self.modes_table!r}: {exc}") from None
+        settings = [table[m] for m in Mode]
+        return (np.array([s.freq_khz for s in settings], np.float32),
+                np.array([s.duration_s for s in settings], np.float32))
 
     @property
     def battery_j(self) -> float:

@@ -8,12 +8,14 @@ from __future__ import annotations
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 from brax.envs.base import Env, State
 from flax import struct
 
 from favbot_rl import camera
 from favbot_rl.config import load
-from favbot_rl.envs.config import DURATION_UNIT_S, N_DURATION, N_FREQ, EnvConfig, piezo_power_w
+from favbot_rl.envs.config import (ACTION_NVEC, DURATION_UNIT_S, N_DURATION, N_FREQ, N_MODES,
+                                   OBS_VECTOR_SIZE, EnvConfig, piezo_power_w)
 from favbot_rl.envs.scenario import Generator, make_generator
 from favbot_rl.physics import dynamics, fastrng, model
 from favbot_rl.physics.params import RobotParams, load_robot
@@ -39,10 +41,19 @@ class Sim:
 class FavbotEnv(Env):
     """FAVbot searching for and driving to a star, seen through its 30x40 camera.
 
-    Observation: ``uint8 (30, 40)`` grey frame taken after the action (vibration off).
+    Observation (``cfg.observation``), taken after the action (vibration off):
+    ``pixels`` (default) the ``uint8 (30, 40)`` grey frame; ``class`` ``float32 (4,)``, the
+    softmax probabilities of the paper's CNN (``vision.cnn_jax``, shipped weights) on that
+    frame, classes 0 star left, 1 middle, 2 right, 3 not in frame; ``bearing`` (privileged,
+    from the true state, no camera) ``float32 (4,)`` = (cos b, sin b, in_view,
+    distance / 100 cm) with b = ``camera.bearing`` of the active star from the robot centre
+    (rad, CCW positive), in_view = 1.0 where ``camera.true_class`` != 3 (the star would be
+    in frame, face on), distance robot centre -> star in cm.
     Action (``cfg.action_mode``): ``frequency`` int k in [0, 100) -> (k + 1) kHz for
     ``cfg.duration_s``; ``duration`` int (2,) (k, j) -> (k + 1) kHz for (j + 1) x 100 ms;
-    ``duration_flat`` int in [0, 5000) -> (k, j) = divmod(a, 50). Out-of-range actions are
+    ``duration_flat`` int in [0, 5000) -> (k, j) = divmod(a, 50); ``modes`` int i in [0, 4)
+    -> the frequency and duration of ``actuation.Mode(i)`` (STRAIGHT, LEFT, RIGHT, SEARCH)
+    in the table ``cfg.modes_table``. Out-of-range actions are
     clipped inside jit and flagged in ``metrics["invalid_action"]`` (the gymnasium and SB3
     adapters raise instead).
     Reward: ``reward_progress`` per cm gained, minus ``reward_time`` per simulated second,
@@ -64,11 +75,28 @@ class FavbotEnv(Env):
         self.cam_params, self.cam_static = self.cam_cfg.params(), self.cam_cfg.static()
         self.nominal = self.robot_cfg.params()
         self.generator = generator or make_generator(cfg.scenario, self.nominal, self.robot_cfg.noise)
+        # numpy constants closed over by the jitted step (static per env config)
+        self.modes_freq, self.modes_dur = cfg.modes_arrays() if cfg.action_mode == "modes" else (None, None)
+        self.cnn_params = None
+        if cfg.observation == "class":
+            from favbot_rl.vision import cnn_jax
+
+            if (self.cam_static.rows, self.cam_static.cols) != (cnn_jax.HEIGHT, cnn_jax.WIDTH):
+                raise ValueError(f"observation 'class': the CNN takes {cnn_jax.HEIGHT}x{cnn_jax.WIDTH} "
+                                 f"frames, the camera gives {self.cam_static.rows}x{self.cam_static.cols}")
+            self.cnn_params = jax.tree_util.tree_map(np.asarray, cnn_jax.load_shipped_params())
 
     # ----------------------------------------------------------------- spaces
     @property
-    def observation_size(self):
-        return (self.cam_static.rows, self.cam_static.cols)
+    def observation_size(self) -> tuple[int, ...]:
+        """Shape of one observation: ``(rows, cols)`` for pixels, ``(4,)`` for vectors."""
+        if self.cfg.observation == "pixels":
+            return (self.cam_static.rows, self.cam_static.cols)
+        return (OBS_VECTOR_SIZE[self.cfg.observation],)
+
+    @property
+    def observation_dtype(self):
+        return np.dtype(np.uint8) if self.cfg.observation == "pixels" else np.dtype(np.float32)
 
     @property
     def action_size(self) -> int:
@@ -81,12 +109,16 @@ class FavbotEnv(Env):
     @property
     def action_nvec(self) -> tuple[int, ...]:
         """Number of choices per action component."""
-        return {"frequency": (N_FREQ,), "duration": (N_FREQ, N_DURATION),
-                "duration_flat": (N_FREQ * N_DURATION,)}[self.cfg.action_mode]
+        return ACTION_NVEC[self.cfg.action_mode]
 
     def decode_action(self, action):
         """(freq_khz, duration_s, invalid) from an action of ``action_mode``."""
         a = jnp.asarray(action, jnp.int32)
+        if self.cfg.action_mode == "modes":
+            a = a.reshape(())
+            i = jnp.clip(a, 0, N_MODES - 1)
+            return (jnp.asarray(self.modes_freq)[i], jnp.asarray(self.modes_dur)[i],
+                    (a < 0) | (a >= N_MODES))
         if self.cfg.action_mode == "frequency":
             k, j, invalid = a.reshape(()), None, (a < 0) | (a >= N_FREQ)
         elif self.cfg.action_mode == "duration":
@@ -122,9 +154,29 @@ class FavbotEnv(Env):
         idx = jnp.sum(sim.time >= sim.move_times) - 1
         return sim.targets[jnp.clip(idx, 0, sim.targets.shape[0] - 1)]
 
-    def observe(self, sim: Sim) -> jnp.ndarray:
+    def frame(self, sim: Sim) -> jnp.ndarray:
+        """The camera's ``uint8 (rows, cols)`` frame of ``sim`` (the ``pixels`` observation)."""
         seed = fastrng.fmix32(sim.seed + sim.steps.astype(jnp.uint32) * jnp.uint32(0x9E3779B9))
         return camera.render(sim.pose, self.target(sim), sim.cam, seed, self.cam_static)
+
+    def bearing_obs(self, sim: Sim) -> jnp.ndarray:
+        """``float32 (4,)`` (cos b, sin b, in_view, distance / 100 cm) of the active star."""
+        tgt = self.target(sim)
+        b = camera.bearing(sim.pose, tgt)
+        in_view = camera.true_class(sim.pose, tgt, sim.cam, self.cam_static) != 3
+        dist = jnp.linalg.norm(sim.pose[:2] - tgt[:2])
+        return jnp.stack([jnp.cos(b), jnp.sin(b), in_view.astype(jnp.float32),
+                          dist * 0.01]).astype(jnp.float32)
+
+    def observe(self, sim: Sim) -> jnp.ndarray:
+        """The observation of ``cfg.observation`` (the branch is static, in Python)."""
+        if self.cfg.observation == "pixels":
+            return self.frame(sim)
+        if self.cfg.observation == "bearing":
+            return self.bearing_obs(sim)
+        from favbot_rl.vision import cnn_jax
+
+        return cnn_jax.probabilities(self.cnn_params, self.frame(sim))
 
     def _metrics(self, sim: Sim, **extra) -> dict:
         tgt = self.target(sim)

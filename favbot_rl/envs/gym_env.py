@@ -10,103 +10,25 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Mapping
 from typing import Any, NamedTuple
 
 import gymnasium as gym
 import jax
 import jax.numpy as jnp
 import numpy as np
-from gymnasium import spaces
 from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
-from favbot_rl.config import from_dict, to_dict
-from favbot_rl.envs.config import EnvConfig, load_env_config
+from favbot_rl.envs.config import EnvConfig
 from favbot_rl.envs.core import FavbotEnv
 from favbot_rl.envs.scenario import Generator
+from favbot_rl.envs.spaces import (BOOL_KEYS, INFO_KEYS, _typed_metrics, action_space,  # noqa: F401
+                                   channel_fn, check_action, check_batch_actions, observation_space,
+                                   resolve_config)
 from favbot_rl.envs.wrappers import AutoReset
 
-#: Per-step info keys (``FavbotEnv`` metrics); the two flags are booleans, the rest floats.
-INFO_KEYS = ("distance_cm", "bearing_rad", "time_s", "energy_j", "success", "freq_khz",
-             "duration_s", "invalid_action", "reward/progress", "reward/time", "reward/success")
-BOOL_KEYS = ("success", "invalid_action")
 #: One env step is one ~4.6-s control cycle; videos play it at this rate.
 RENDER_FPS = 4
-
-
-# ----------------------------------------------------------------------------- config & spaces
-def resolve_config(config: str | EnvConfig = "default", **overrides) -> EnvConfig:
-    """An ``EnvConfig`` from a name/path under ``configs/env/`` (or a config) plus overrides.
-
-    Overrides are ``EnvConfig`` fields; ``scenario`` may be a ``ScenarioConfig`` or a
-    partial mapping (``scenario={"moves": 2}``). Unknown keys and ill-typed values raise
-    ``ConfigError`` (a ``ValueError``) naming the key and the valid ones.
-    """
-    cfg = config if isinstance(config, EnvConfig) else load_env_config(config)
-    if not overrides:
-        return cfg
-
-    def merge(base: dict, upd: Mapping) -> dict:
-        out = dict(base)
-        for k, v in upd.items():
-            v = to_dict(v)
-            out[k] = merge(out[k], v) if isinstance(v, Mapping) and isinstance(out.get(k), dict) else v
-        return out
-    return from_dict(EnvConfig, merge(to_dict(cfg), overrides))
-
-
-def observation_space(env: FavbotEnv) -> spaces.Box:
-    """``Box(0, 255, (rows, cols, 1), uint8)``: channel-last, so SB3 treats it as an image."""
-    rows, cols = env.observation_size
-    return spaces.Box(0, 255, (rows, cols, 1), np.uint8)
-
-
-def action_space(env: FavbotEnv) -> spaces.Discrete | spaces.MultiDiscrete:
-    nvec = env.action_nvec
-    return spaces.Discrete(nvec[0]) if len(nvec) == 1 and env.action_size == 1 else spaces.MultiDiscrete(nvec)
-
-
-def _value(action) -> Any:
-    try:
-        return np.asarray(action).tolist()
-    except Exception:  # noqa: BLE001 - only used to format a message
-        return action
-
-
-def check_action(action, space: spaces.Space):
-    """``action`` (numpy) if it is in ``space``, else ``ValueError`` naming both."""
-    if isinstance(action, jax.Array):
-        action = np.asarray(action)
-    if not space.contains(action):
-        raise ValueError(f"action {_value(action)!r} is outside the action space {space}")
-    return action
-
-
-def check_batch_actions(actions, space: spaces.Discrete | spaces.MultiDiscrete, num_envs: int) -> np.ndarray:
-    """``int32 (num_envs, *space.shape)`` from a batch of actions of ``space``, or ``ValueError``."""
-    a = np.asarray(actions)
-    shape = (num_envs, *space.shape)
-    if a.shape != shape:
-        if a.size != math.prod(shape):
-            raise ValueError(f"actions of shape {a.shape} do not fit {num_envs} envs of {space} "
-                             f"(expected shape {shape})")
-        a = a.reshape(shape)  # e.g. (n, 1) for Discrete
-    if not np.issubdtype(a.dtype, np.integer):
-        raise ValueError(f"actions must be integers of {space}, got dtype {a.dtype}: "
-                         f"{a.reshape(num_envs, -1)[0].tolist()!r} (env 0) ...")
-    lo, hi = ((space.start, space.start + space.n) if isinstance(space, spaces.Discrete)
-              else (space.start, space.start + space.nvec))
-    bad = ((a < lo) | (a >= hi)).reshape(num_envs, -1).any(axis=1)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise ValueError(f"action {a[i].tolist()!r} of env {i} is outside the action space {space} "
-                         f"({int(bad.sum())} of {num_envs} envs invalid)")
-    return a.astype(np.int32)
-
-
-def _typed_metrics(metrics: dict) -> dict:
-    return {k: (v.astype(bool) if k in BOOL_KEYS else v) for k, v in metrics.items()}
 
 
 # ----------------------------------------------------------------------------- compiled kernels
@@ -115,15 +37,16 @@ class SingleKernels:
 
     def __init__(self, env: FavbotEnv):
         self.env = env
+        chan = channel_fn(env)
 
         def reset(key):
             state = env.reset(key)
             sim = state.pipeline_state
-            return sim, (state.obs[..., None], _typed_metrics(state.metrics), sim.pose, env.target(sim))
+            return sim, (chan(state.obs), _typed_metrics(state.metrics), sim.pose, env.target(sim))
 
         def step(sim, action):
             sim, metrics, reward, flags, _ = env.transition(sim, action)
-            return sim, (env.observe(sim)[..., None], reward, flags[0], flags[1], _typed_metrics(metrics),
+            return sim, (chan(env.observe(sim)), reward, flags[0], flags[1], _typed_metrics(metrics),
                          sim.pose, env.target(sim))
 
         self.reset, self.step = jax.jit(reset), jax.jit(step)
@@ -148,10 +71,11 @@ class BatchKernels:
     def __init__(self, env: FavbotEnv, num_envs: int):
         self.env, self.num_envs = env, num_envs
         self.auto = auto = AutoReset(env, num_envs, terminal_obs=True)
+        chan = channel_fn(env)
 
         def reset(key):
             state = auto.reset(key)
-            return state, state.obs[..., None]
+            return state, chan(state.obs)
 
         def next_one(sim, hold, action):
             new, metrics, reward, flags, k_next = env.transition(sim, action)
@@ -165,15 +89,15 @@ class BatchKernels:
             sims, hold = carry
             sims, obs, reward, flags, metrics = jax.vmap(next_one)(sims, hold, actions)
             term, trunc = flags[:, 0], flags[:, 1]
-            return Carry(sims, term | trunc), (obs[..., None], reward, term, trunc, _typed_metrics(metrics),
+            return Carry(sims, term | trunc), (chan(obs), reward, term, trunc, _typed_metrics(metrics),
                                           sims.pose, jax.vmap(env.target)(sims))
 
         def same_step(state, actions):
             state = auto.step(state, actions)
             done = state.done > 0
             trunc = state.info["truncation"] > 0
-            return state, (state.obs[..., None], state.reward, done, trunc,
-                           state.info["terminal_obs"][..., None], _typed_metrics(state.metrics),
+            return state, (chan(state.obs), state.reward, done, trunc,
+                           chan(state.info["terminal_obs"]), _typed_metrics(state.metrics),
                            state.info["episode_success"] > 0)
 
         self.reset, self.next_step, self.same_step = jax.jit(reset), jax.jit(next_step), jax.jit(same_step)
@@ -224,6 +148,7 @@ class TopDown:
     def __init__(self, env: FavbotEnv, size_px: int = 480):
         cam, sc = env.cam_cfg, env.cfg.scenario
         self.size_px = size_px
+        self.frame_shape = (env.cam_static.rows, env.cam_static.cols)
         self.kw = dict(hfov_rad=math.radians(cam.hfov_deg), target_mode=cam.mode,
                        star_outer_cm=cam.star_outer_cm, card_half_width_cm=cam.card_half_width_cm)
         self.base_half_cm = sc.distance_cm[1] + sc.moves * sc.move_distance_cm[1] + 5.0
@@ -235,19 +160,25 @@ class TopDown:
         extent = max(self.base_half_cm, float(np.abs(trail_xy).max(initial=0.0)) + 5.0,
                      float(np.abs(np.asarray(target)[:2]).max()) + 5.0)
         half = 10.0 * math.ceil(extent / 10.0)  # grows in 10-cm steps if the robot wanders off
-        return render_topdown(trail_xy, pose, target, np.asarray(frame)[..., 0], arena_half_cm=half,
+        frame = np.asarray(frame)
+        # vector observations (class, bearing) have no frame: a blank grey inset
+        frame = frame[..., 0] if frame.ndim == 3 else np.full(self.frame_shape, 128, np.uint8)
+        return render_topdown(trail_xy, pose, target, frame, arena_half_cm=half,
                               size_px=self.size_px, **self.kw)
 
 
 # ----------------------------------------------------------------------------- single env
 class FavbotGymEnv(gym.Env):
     """FAVbot as a ``gymnasium.Env`` (ids ``favbot/FAVbot-v0``, ``favbot/FAVbotDuration-v0``,
-    ``favbot/FAVbotDurationFlat-v0``).
+    ``favbot/FAVbotDurationFlat-v0``, ``favbot/FAVbotModes-v0``).
 
-    Observation: ``uint8 (30, 40, 1)``, the camera frame after the action (vibration off).
+    Observation: ``uint8 (30, 40, 1)``, the camera frame after the action (vibration off);
+    with ``observation="class"`` / ``"bearing"`` a ``float32 (4,)`` vector (``FavbotEnv``,
+    ``observation_space``).
     Action: ``Discrete(100)`` (``action_mode="frequency"``, (k + 1) kHz for ``duration_s``),
-    ``MultiDiscrete([100, 50])`` (``"duration"``, (k + 1) kHz for (j + 1) x 100 ms) or
-    ``Discrete(5000)`` (``"duration_flat"``, (k, j) = divmod(a, 50)). Outside the space:
+    ``MultiDiscrete([100, 50])`` (``"duration"``, (k + 1) kHz for (j + 1) x 100 ms),
+    ``Discrete(5000)`` (``"duration_flat"``, (k, j) = divmod(a, 50)) or ``Discrete(4)``
+    (``"modes"``, the ``modes_table``'s STRAIGHT, LEFT, RIGHT, SEARCH settings). Outside the space:
     ``ValueError``. Reward, termination (star reached) and truncation (mission time or
     battery) as ``FavbotEnv``; ``info`` holds ``INFO_KEYS`` (Python floats and bools) after
     ``reset`` and each ``step``. The JAX key lives in the env: ``reset(seed=s)`` restarts it

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import dataclasses
+from typing import get_args
 
 from favbot_rl.config import ConfigError, load
-from favbot_rl.envs.config import EnvConfig, ScenarioConfig, load_env_config
+from favbot_rl.envs.config import ActionMode, EnvConfig, Observation, ScenarioConfig, load_env_config
 from favbot_rl.envs.registration import ENV_CONFIGS
 
 
@@ -16,6 +17,9 @@ class PPOConfig:
     scenario: ScenarioConfig | None = None  # replaces the env config's scenario when given
     max_time_s: float | None = None      # replaces the env config's mission time limit when given
     reward_time: float | None = None     # replaces the env config's time cost per second when given (shaping)
+    observation: Observation | None = None  # replaces the env config's observation (pixels | class | bearing)
+    action_mode: ActionMode | None = None   # replaces the env config's action mode (e.g. modes)
+    modes_table: str | None = None       # replaces the env config's modes_table (action_mode modes)
     seed: int = 0                        # the run's PRNG seed (same seed -> same run)
     total_timesteps: int = 1_000_000     # env steps over the whole run (all envs together)
     num_envs: int = 256                  # parallel envs of the batched env
@@ -41,6 +45,10 @@ class PPOConfig:
     def __post_init__(self):
         if self.env_id not in ENV_CONFIGS:
             raise ConfigError(f"env_id {self.env_id!r} is not one of {sorted(ENV_CONFIGS)}")
+        for name, tp in (("observation", Observation), ("action_mode", ActionMode)):
+            value = getattr(self, name)
+            if value is not None and value not in get_args(tp):
+                raise ConfigError(f"ppo.{name} {value!r} is not one of {list(get_args(tp))}")
         positive_ints = ("total_timesteps", "num_envs", "num_steps", "epochs", "minibatches",
                          "hidden", "updates_per_chunk", "keep_checkpoints")
         for name in positive_ints:
@@ -96,7 +104,8 @@ def load_ppo_config(name_or_path: str = "ppo_jax", **overrides) -> PPOConfig:
 
 def env_config_for(env_id: str, **overrides) -> EnvConfig:
     """The env config of a registered ``env_id`` with the non-None ``overrides`` applied
-    (the training configs' ``scenario``, ``max_time_s``, ``reward_time``)."""
+    (the training configs' ``scenario``, ``max_time_s``, ``reward_time``, ``observation``,
+    ``action_mode``, ``modes_table``)."""
     env_cfg = load_env_config(ENV_CONFIGS[env_id])
     given = {k: v for k, v in overrides.items() if v is not None}
     return env_cfg.replace(**given) if given else env_cfg
@@ -105,4 +114,5 @@ def env_config_for(env_id: str, **overrides) -> EnvConfig:
 def resolve_env_config(cfg: PPOConfig) -> EnvConfig:
     """The env config the run trains on: the env id's, with the config's overrides."""
     return env_config_for(cfg.env_id, scenario=cfg.scenario, max_time_s=cfg.max_time_s,
-                          reward_time=cfg.reward_time)
+                          reward_time=cfg.reward_time, observation=cfg.observation,
+                          action_mode=cfg.action_mode, modes_table=cfg.modes_table)

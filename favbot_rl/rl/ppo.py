@@ -37,7 +37,7 @@ from favbot_rl.envs.core import FavbotEnv
 from favbot_rl.envs.wrappers import AutoReset
 from favbot_rl.rl import checkpoint, losses
 from favbot_rl.rl.config import PPOConfig
-from favbot_rl.rl.networks import ActorCritic
+from favbot_rl.rl.networks import ActorCritic, make_network
 
 
 class RunnerState(NamedTuple):
@@ -51,7 +51,7 @@ class RunnerState(NamedTuple):
 
 class Transition(NamedTuple):
     """One env step of the rollout; each field ``(num_envs, ...)`` (``(T, num_envs, ...)`` stacked)."""
-    obs: jnp.ndarray         # uint8 (N, 30, 40) frame the action was chosen on
+    obs: jnp.ndarray         # (N, *obs_shape) observation the action was chosen on (uint8 frame)
     action: jnp.ndarray      # int32 (N, n_components)
     log_prob: jnp.ndarray    # (N,) under the rollout policy
     value: jnp.ndarray       # (N,) V(obs)
@@ -101,7 +101,7 @@ def make_trainer(cfg: PPOConfig, env_cfg: EnvConfig, generator=None) -> Trainer:
     base = FavbotEnv(env_cfg, generator)
     nvec = tuple(base.action_nvec)
     env = AutoReset(base, cfg.num_envs)
-    network = ActorCritic(action_nvec=nvec, channels=tuple(cfg.channels), hidden=cfg.hidden)
+    network = make_network(cfg, env_cfg)
     tx = make_optimiser(cfg)
 
     def init(key: jax.Array) -> RunnerState:
@@ -214,7 +214,7 @@ def make_evaluate(env_cfg: EnvConfig, cfg: PPOConfig, num_envs: int, num_steps: 
     base = FavbotEnv(env_cfg, generator)
     nvec = tuple(base.action_nvec)
     env = AutoReset(base, num_envs)
-    network = ActorCritic(action_nvec=nvec, channels=tuple(cfg.channels), hidden=cfg.hidden)
+    network = make_network(cfg, env_cfg)
 
     @jax.jit
     def evaluate(params, key):
@@ -255,7 +255,8 @@ def train_loop(cfg: PPOConfig, env_cfg: EnvConfig, out: str | Path, *, resume: b
     """Run (or continue) a training run in ``out``: jitted chunks, logs, checkpoints.
 
     ``out`` receives ``checkpoints/`` (see ``favbot_rl.rl.checkpoint``) and ``metrics.json``
-    (one row per update: the learning curve), both rewritten atomically at each checkpoint.
+    (one row per update: the learning curve; ``perf/wall_s`` is the
+    training wall time so far, compile included), both rewritten atomically at each checkpoint.
     With ``resume`` the run continues from the latest checkpoint in ``out`` (step count,
     optimiser state, env state, PRNG key). ``writer`` is anything with
     ``add_scalar(tag, value, step)`` (a TensorBoard ``SummaryWriter``). ``max_chunks`` stops
@@ -293,10 +294,13 @@ def train_loop(cfg: PPOConfig, env_cfg: EnvConfig, out: str | Path, *, resume: b
         atomic_write_json(out / "metrics.json", {"rows": rows})
 
     limit = jnp.int32(total)
+    # training wall time so far (compile included; a resumed run continues its clock)
+    wall = [rows[-1].get("perf/wall_s", 0.0) if rows else 0.0]
     if start < total:  # compile once, apart from the timed chunks
         t0 = time.perf_counter()
         run_chunk = trainer.run_chunk.lower(runner, limit).compile()
         compile_s = time.perf_counter() - t0
+        wall[0] += compile_s
         if bar is not None:
             bar.write(f"ppo-jax: compiled the update chunk in {compile_s:.1f} s")
     chunks = 0
@@ -310,8 +314,9 @@ def train_loop(cfg: PPOConfig, env_cfg: EnvConfig, out: str | Path, *, resume: b
             n = int(runner.update) - first
             sps = n * cfg.batch_size / dt
             for i in range(n):
+                wall[0] += dt / n
                 row = {"update": first + i + 1, "env_steps": (first + i + 1) * cfg.batch_size,
-                       **_jsonable(metrics, i), "perf/steps_per_s": sps}
+                       **_jsonable(metrics, i), "perf/steps_per_s": sps, "perf/wall_s": wall[0]}
                 rows.append(row)
                 if writer is not None:
                     for k, v in row.items():

@@ -57,10 +57,12 @@ def load_params(path: str | Path) -> dict:
     return params_from_torch(load_file(str(path)))
 
 
+#: the shipped weights (the same file as ``favbot_rl.vision.cnn.SHIPPED``; no torch import)
+SHIPPED = Path(__file__).resolve().parent.parent / "data" / "cnn" / "lenet.safetensors"
+
+
 def load_shipped_params() -> dict:
     """JAX params of the weights shipped in ``favbot_rl/data/cnn/lenet.safetensors``."""
-    from favbot_rl.vision.cnn import SHIPPED
-
     return load_params(SHIPPED)
 
 
