@@ -46,3 +46,25 @@ def test_plot_tolerates_a_ci_end_a_rounding_below_the_mean(tmp_path):
     m = _metrics(1.0, 72.0)
     m["success_rate"]["ci95"] = [0.996, 0.9999999999]
     plot([{"robot": "nominal", "controller": "set1", "label": "Set 1", "metrics": m}], tmp_path / "p.png")
+
+
+def test_kind_summary_aggregates_training_seeds():
+    from favbot_rl.commands.compare import kind_summary, policy_kind
+
+    assert policy_kind("ppo-freq-seed2", {}) == "ppo-freq"
+    assert policy_kind("x", {"kind": "ppo-freq-duration"}) == "ppo-freq-duration"
+    rows = [{"robot": "nominal", "controller": "set1", "label": "Set 1", "metrics": _metrics(1.0, 80.0)}]
+    for seed, (sr, t) in enumerate([(1.0, 40.0), (0.98, 48.0), (1.0, 44.0)]):
+        rows.append({"robot": "nominal", "controller": f"policy:p{seed}", "label": f"PPO p{seed}",
+                     "kind": "ppo-fd", "train_seed": seed, "metrics": _metrics(sr, t)})
+    rows.append({"robot": "nominal", "controller": "policy:lone", "label": "PPO lone", "kind": "lone",
+                 "train_seed": 0, "metrics": _metrics(1.0, 60.0)})
+    (k,) = kind_summary(rows)          # a kind with one seed gets no aggregate row
+    assert k["kind"] == "ppo-fd" and k["seeds"] == [0, 1, 2]
+    assert k["success_rate"]["mean"] == pytest.approx(0.99333, abs=1e-4)
+    assert k["success_range"] == [0.98, 1.0] and k["time_range"] == [40.0, 48.0]
+    assert k["mission_time_s"]["mean"] == pytest.approx(44.0)
+    assert k["mission_time_s"]["ci95"][0] < 44.0 < k["mission_time_s"]["ci95"][1]
+    assert k["vs_set1_time"]["mean"] == pytest.approx(-45.0)
+    md = markdown(rows, {"episodes": 10, "scenario": "static", "seed": 1000, "command": "c"})
+    assert "| nominal | ppo-fd | 3 (0, 1, 2) | 0.993" in md and "-45.0 %" in md

@@ -15,11 +15,17 @@ Controllers: Set 1 and Set 2 (the paper's CNN + table), the oracle (true class +
 every shipped policy (``favbot-rl policies``) or those given with ``--policy``. Writes
 ``results.json`` (the full metrics per row), ``results.md`` (success rate, mission time,
 energy, cycles with 95 % CIs) and ``results.png``.
+
+Policies of one kind trained with different seeds (the shipped ``ppo-freq``,
+``ppo-freq-seed1``, ... : ``info.json`` ``kind`` / ``train_seed``) get one row each and,
+in a second table, one row per kind: the mean over training seeds of each seed's success
+rate and mission time, a Student-t 95 % CI across seeds, the worst and best seed, and the
+mean change of mission time against Set 1 on the same episodes.
 """
 
 from __future__ import annotations
 
-import dataclasses
+import re
 import time
 from pathlib import Path
 
@@ -43,12 +49,9 @@ def register(sub) -> None:
 def perturbed_robot(shift: float, path: Path, base: str = "favbot") -> Path:
     """Write a robot config with every mode's resonance scaled by ``1 + shift``."""
     from favbot_rl.config import save
-    from favbot_rl.physics.params import load_robot
+    from favbot_rl.physics.params import load_robot, shift_resonances
 
-    robot = load_robot(base)
-    modes = tuple(dataclasses.replace(m, calib=m.calib * (1.0 + shift)) for m in robot.modes)
-    robot = robot.replace(name=f"{robot.name}_f0x{1.0 + shift:.3f}", modes=modes)
-    save(robot, path)
+    save(shift_resonances(load_robot(base), shift), path)
     return path
 
 
@@ -73,8 +76,52 @@ def markdown(rows: list[dict], meta: dict) -> str:
         lines.append(f"| {r['robot']} | {r['label']} | {_ci(m['success_rate'], 3)} | "
                      f"{_ci(m['mission_time_s'], 1)} | {_ci(m['energy_j'], 1)} | "
                      f"{_ci(m['cycles'], 1)} | {rel} |")
+    kinds = kind_summary(rows)
+    if kinds:
+        lines += ["", "Across training seeds: mean over seeds of each seed's metric, Student-t 95 % CI "
+                  "across seeds, worst and best seed; vs Set 1: mean of the seeds' mission-time "
+                  "changes.", "",
+                  "| robot | policy kind | seeds | success | success worst / best | mission time (s) "
+                  "| time worst / best | vs Set 1 time |", "|---|---|---|---|---|---|---|---|"]
+        for k in kinds:
+            sr, t = k["success_rate"], k["mission_time_s"]
+            rel = "n/a" if k["vs_set1_time"]["mean"] is None else f"{k['vs_set1_time']['mean']:+.1f} %"
+            tw = "n/a" if t["mean"] is None else f"{k['time_range'][1]:.1f} / {k['time_range'][0]:.1f}"
+            lines.append(f"| {k['robot']} | {k['kind']} | {len(k['seeds'])} ({', '.join(map(str, k['seeds']))}) "
+                         f"| {_ci(sr, 3)} | {k['success_range'][0]:.3f} / {k['success_range'][1]:.3f} "
+                         f"| {_ci(t, 1)} | {tw} | {rel} |")
     lines += ["", "Regenerate: `" + meta["command"] + "`", ""]
     return "\n".join(lines)
+
+
+def policy_kind(name: str, info: dict) -> str:
+    """The kind of a policy (its ``info.json`` ``kind``, else its name without ``-seedN``)."""
+    return info.get("kind") or re.sub(r"-seed\d+$", "", name)
+
+
+def kind_summary(rows: list[dict]) -> list[dict]:
+    """Per robot and policy kind with >= 2 training seeds: statistics across the seeds."""
+    from favbot_rl.evaluate import mean_ci
+
+    set1 = {r["robot"]: r["metrics"]["mission_time_s"]["mean"] for r in rows if r["controller"] == "set1"}
+    groups: dict[tuple, list[dict]] = {}
+    for r in rows:
+        if r.get("kind"):
+            groups.setdefault((r["robot"], r["kind"]), []).append(r)
+    out = []
+    for (robot, kind), rs in groups.items():
+        if len(rs) < 2:
+            continue
+        sr = [r["metrics"]["success_rate"]["mean"] for r in rs]
+        t = [r["metrics"]["mission_time_s"]["mean"] for r in rs
+             if r["metrics"]["mission_time_s"]["mean"] is not None]
+        rel = [100 * (x - set1[robot]) / set1[robot] for x in t] if set1.get(robot) else []
+        out.append({"robot": robot, "kind": kind, "seeds": [r.get("train_seed") for r in rs],
+                    "policies": [r["label"] for r in rs], "success_rate": mean_ci(sr),
+                    "success_range": [min(sr), max(sr)], "mission_time_s": mean_ci(t),
+                    "time_range": [min(t), max(t)] if t else [None, None],
+                    "vs_set1_time": mean_ci(rel)})
+    return out
 
 
 def plot(rows: list[dict], path: Path) -> None:
@@ -140,12 +187,15 @@ def run(args) -> int:
         for (ctrl, pol), name in zip(loaded, policies):
             entries.append((f"policy:{pol.name}", f"PPO {pol.name}", ctrl, "set1",
                             pol.env_cfg.replace(robot=robot)))
+        kinds = {f"policy:{pol.name}": (policy_kind(str(name), pol.info), pol.info.get("train_seed", pol.cfg.seed))
+                 for (_, pol), name in zip(loaded, policies)}
         for key, label, ctrl, tab, env_cfg in entries:
             t0 = time.perf_counter()
             m = evaluate(ctrl, tab, args.episodes, args.seed, scenario, env_cfg)
             dt = time.perf_counter() - t0
+            kind, seed = kinds.get(key, (None, None))
             rows.append({"robot": robot_name, "controller": key, "label": label, "wall_s": dt,
-                         "metrics": m})
+                         "kind": kind, "train_seed": seed, "metrics": m})
             print(f"{robot_name:>8} {label:<28} success {m['success_rate']['mean']:.3f}  mission "
                   f"{_ci(m['mission_time_s'], 1)} s  ({dt:.0f} s)", flush=True)
     command = ("favbot-rl compare --out " + str(args.out) + f" --episodes {args.episodes} --seed "
@@ -154,7 +204,8 @@ def run(args) -> int:
     meta = {"episodes": args.episodes, "seed": args.seed, "scenario": str(args.scenario),
             "robots": robots, "f0_shift": args.f0_shift, "policies": policies, "command": command,
             "wall_s": time.perf_counter() - t_all, "argv": sys.argv[1:]}
-    atomic_write_json(args.out / "results.json", {"meta": meta, "rows": rows})
+    atomic_write_json(args.out / "results.json", {"meta": meta, "rows": rows,
+                                                  "kinds": kind_summary(rows)})
     atomic_write_text(args.out / "results.md", markdown(rows, meta))
     plot(rows, args.out / "results.png")
     print(f"-> {args.out}/results.json, results.md, results.png ({meta['wall_s']:.0f} s)")

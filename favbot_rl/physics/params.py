@@ -257,6 +257,16 @@ class RobotParams:
         )
 
 
+def shift_resonances(robot: RobotConfig, shift: float) -> RobotConfig:
+    """``robot`` with every mode's resonance scaled by ``1 + shift`` (each ``calib``), renamed
+    ``<name>_f0x<1 + shift>``: a robot whose bristles drifted (``favbot-rl compare``'s
+    perturbed robot, the ablations' ``robot.f0_shift``)."""
+    if isinstance(shift, bool) or not isinstance(shift, (int, float)) or not -0.5 < shift < 0.5:
+        raise cfgio.ConfigError(f"f0 shift must be a number in (-0.5, 0.5), got {shift!r}")
+    modes = tuple(dataclasses.replace(m, calib=m.calib * (1.0 + shift)) for m in robot.modes)
+    return robot.replace(name=f"{robot.name}_f0x{1.0 + shift:.3f}", modes=modes)
+
+
 def load_robot(name_or_path: str | Path = "favbot", **overrides) -> RobotConfig:
     """Load a robot config by name (``configs/robot/<name>.yaml``) or path."""
     cfg = cfgio.load(RobotConfig, name_or_path, "robot")

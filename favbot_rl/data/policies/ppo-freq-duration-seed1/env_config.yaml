@@ -1,0 +1,37 @@
+robot: favbot
+camera: default
+action_mode: duration
+duration_s: 1.0
+modes_table: set1
+observation: pixels
+n_substeps: 1
+vision_s: 3.59
+vision_std_s: 0.12
+success_radius_cm: 4.0
+max_time_s: 300.0
+battery_v: 3.7
+battery_mah: 40.0
+mcu_w: 0.66
+driver_w: 0.007
+boost_w: 0.14
+camera_w: 0.375
+piezo_nf: 13.9
+reward_progress: 1.0
+reward_time: 0.15
+reward_success: 20.0
+scenario:
+  distance_cm:
+  - 20.0
+  - 60.0
+  bearing_deg:
+  - -120.0
+  - -40.0
+  facing_jitter_deg: 20.0
+  moves: 0
+  move_every_s: 60.0
+  move_distance_cm:
+  - 15.0
+  - 35.0
+  robot_randomization: 1.0
+  brightness_jitter: 0.05
+  contrast_jitter: 0.1
