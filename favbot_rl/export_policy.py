@@ -9,9 +9,18 @@ flax ``(H, W, C)`` flatten before ``torso`` becomes torch's ``(C, H, W)`` order 
 the torso weights. On top, ``<prefix>_act`` / ``_act_q8`` return the greedy frequency index
 and write the greedy duration index, exactly as ``policies.greedy_env_action``.
 
-The int8 activation scales are calibrated on frames rendered by the policy's own env config
+The int8 path (``_act_q8``): ``conv1``, ``conv2`` and ``torso`` on int8 weights and 8-bit
+activations with int32 accumulators; the torso's accumulators are dequantised to float32
+(not requantised to 8 bits), and ``pi`` runs in float32 on the float path's own weights
+(``precision="f32"``: 38 KB of flash that ``_act`` needs anyway; only its bias differs).
+The duration logits are often near-ties (gaps < 0.07): all in int8, 1.2-2.5 % of the greedy
+durations (0.3-1 % of the frequencies) differed from the float network's on 4096 rendered
+frames. The activation scales are calibrated, and the biases corrected for the mean
+quantisation error (``bias_correction``), on frames rendered by the policy's own env config
 (``policy_frames``): the star at random distances and bearings, mostly in view, plus the
-episodes' start views.
+episodes' start views. Measured greedy agreement of the int8 path with the float network
+for the six shipped policies (ppo-freq, ppo-freq-duration, their -seed1/-seed2 variants):
+>= 99.44 % per head on 4096 rendered frames, >= 99.76 % on 2048 closed-loop frames.
 """
 
 from __future__ import annotations
@@ -28,9 +37,10 @@ from favbot_rl.io import atomic_write_text
 
 PREFIX, HEADER_NAME = "favbot_policy", "favbot_policy.h"
 ROWS, COLS = 30, 40
-#: the actor as export_c layers (torch layout): see the module docstring
+#: the actor as export_c layers (torch layout; int8 path: conv1, conv2, torso int8, pi
+#: float32): see the module docstring
 POLICY_LAYERS = (E.Conv2d("conv1", stride=2), E.ReLU(), E.Conv2d("conv2", stride=2), E.ReLU(),
-                 E.Flatten(), E.Dense("torso"), E.ReLU(), E.Dense("pi"))
+                 E.Flatten(), E.Dense("torso"), E.ReLU(), E.Dense("pi", precision="f32"))
 _MODES = ("frequency", "duration", "duration_flat")
 #: estimated Thumb-2 code of the act wrapper (arg-max over the heads, decode)
 _ACT_CODE_BYTES = 96
@@ -170,7 +180,10 @@ def _api(prefix: str, pol: Any, nvec: tuple, j_fixed: int, sha: str) -> tuple[st
            f" * int k = {prefix}_act(img, &j): the greedy action (the most likely of each head, "
            f"as\n *   favbot_rl.policies.greedy_env_action): drive at (k + 1) kHz, k in "
            f"0..{N_FREQ - 1}, for\n *   (j + 1) x 100 ms; {dur}.\n"
-           f" *   j may be NULL. {prefix}_act_q8: the same on int8 weights and activations.\n"
+           f" *   j may be NULL. {prefix}_act_q8: the same with conv1, conv2, torso on int8 "
+           f"weights and\n *   8-bit activations (the torso's int32 accumulators dequantised to "
+           f"float32), and pi in\n *   float32 on {prefix}_act's own weights (bias corrected for "
+           f"the int8 layers' mean error).\n"
            f" * {prefix}_logits[_q8](img, logits): the {P}_N_LOGITS raw logits:\n"
            f" *   {logits}.\n"
            f" * {prefix}_predict[_q8] are the generic entry points under them (their return "
@@ -212,7 +225,8 @@ def export_policy_header(policy: Any, path: str | Path | None = None,
     state = policy_state_dict(pol.params, nvec)
     if calib is None:
         calib = policy_frames(pol.env_cfg, 1024, seed=0)
-    net = E.build_network(POLICY_LAYERS, state, (1, ROWS, COLS), calib, "u8")
+    net = E.build_network(POLICY_LAYERS, state, (1, ROWS, COLS), calib, "u8",
+                          bias_correction=True)
     doc, api = _api(prefix, pol, nvec, j_fixed, params_sha256(pol.params))
     body = E.emit_header(net, prefix, softmax=False)
     end = f"#endif /* {prefix.upper()}_H */\n"
@@ -224,15 +238,15 @@ def export_policy_header(policy: Any, path: str | Path | None = None,
 
 
 def footprint(header: str, n_logits: int) -> dict[str, Any]:
-    """``export_c.footprint`` plus the act wrapper: its code, and two logits arrays on the
-    stack (the wrapper's and the generic entry point's)."""
+    """``export_c.footprint`` plus the act wrapper: its code (once in "both"), and two logits
+    arrays on the stack (the wrapper's and the generic entry point's)."""
     fp = E.footprint(header)
     for path in ("f32", "q8"):
         fp[path]["code_bytes_est"] += _ACT_CODE_BYTES
         fp[path]["flash_bytes"] += _ACT_CODE_BYTES
         fp[path]["ram_bytes"] += 2 * 4 * n_logits
-    fp["both"] = {k: fp["f32"][k] + fp["q8"][k] for k in ("flash_bytes", "ram_bytes")}
-    fp["both"]["flash_bytes"] -= E._LIBM_BYTES + _ACT_CODE_BYTES    # shared once
+    fp["both"]["flash_bytes"] += _ACT_CODE_BYTES
+    fp["both"]["ram_bytes"] += 2 * 2 * 4 * n_logits
     for entry in ("f32", "q8", "both"):
         fp[entry]["flash_fraction"] = fp[entry]["flash_bytes"] / E.NRF52840_FLASH_BYTES
         fp[entry]["ram_fraction"] = fp[entry]["ram_bytes"] / E.NRF52840_RAM_BYTES

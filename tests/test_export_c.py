@@ -296,3 +296,61 @@ def test_footprint_code_estimate_is_plausible(tmp_path):
         code = text_bytes - fp[path]["weights_bytes"]
         estimate = fp[path]["code_bytes_est"]
         assert code / 3 < estimate < 3 * code, (path, code, estimate)
+
+
+@needs_cc
+def test_mixed_precision_and_bias_correction(tmp_path, trained):
+    """precision="f32" on the last Dense: float32 weights (the float path's arrays, shared)
+    on the int8 path, fed by the previous Dense's dequantised int32 accumulators; C == the
+    numpy mirror; bias_correction zeroes the int8 path's mean logit error on ``calib``."""
+    model, _ = trained
+    layers = E.LENET_LAYERS[:-1] + (E.Dense("fc2", precision="f32"),)
+    calib = np.concatenate([frames(500, seed=2)[0], random_frames(25, seed=9)])
+    imgs = np.concatenate([frames(400, seed=3)[0], random_frames(40, 4)])
+    for bc in (False, True):
+        net = E.build_network(layers, model, E.LENET_INPUT_SHAPE, calib, bias_correction=bc)
+        assert [(op.qin, op.qout) for op in net.ops if op.kind == "dense"] == \
+            [("s8", "f32"), ("f32", "f32")] and net.ops[-1].wq is None
+        header = E.emit_header(net, "mx", softmax=False)
+        assert "mx_fc2_w_q8" not in header and "[f32 -> f32]" in header
+        assert "mx_relu_f32(mx_buf2_q8, 6);\n    mx_dense_f32(mx_buf2_q8, 6, mx_fc2_w_f32, " \
+               "mx_fc2_b_q8, NULL, 4, 0, NULL, logits);" in header
+        out = run_c(tmp_path, header, "mx", imgs, 4)
+        mirror = E.forward(net, imgs, q8=True)
+        assert np.abs(out["q8"][1] - mirror).max() <= 1e-5 * max(1.0, np.abs(mirror).max())
+        assert (out["q8"][0] == mirror.argmax(1)).all()
+        assert np.abs(out["f32"][1] - E.forward(net, imgs)).max() < 1e-4
+        bias = np.abs((E.forward(net, calib, True) - E.forward(net, calib)).mean(0)).max()
+        assert (bias < 1e-5) == bc, bias              # f32 output layer: exact mean correction
+        fp = E.footprint(header)
+        assert fp["q8"]["weights_bytes"] == 54 + 216 + 1152 + 4 * (6 + 4 + 6) * 2 + 4 * 24 + 4 * 4
+        assert fp["both"]["flash_bytes"] == fp["f32"]["flash_bytes"] + fp["q8"]["flash_bytes"] \
+            - E._LIBM_BYTES - 4 * 24                  # fc2's float weights are stored once
+        assert fp["q8"]["ram_bytes"] == 6 * 14 * 19 + 6 * 28 * 38 + 4 * 6 + E._STACK_BYTES
+    torch.manual_seed(1)                              # f32 input, int8 Dense -> f32 Dense
+    generic, rng = Generic().eval(), np.random.default_rng(0)
+    calib = rng.normal(0, 2, (400, 2, 9, 11)).astype(np.float32)
+    x = rng.normal(0, 2, (300, 2, 9, 11)).astype(np.float32)
+    net = E.build_network(GENERIC_LAYERS[:-1] + (E.Dense("d2", precision="f32"),),
+                          generic.state_dict(), (2, 9, 11), calib, "f32", bias_correction=True)
+    out = run_c(tmp_path, E.emit_header(net, "g", softmax=False), "g", x, 5, in_ctype="float")
+    mirror = E.forward(net, x, q8=True)
+    assert np.abs(out["q8"][1] - mirror).max() <= 1e-5 * max(1.0, np.abs(mirror).max())
+    with torch.no_grad():
+        ref = generic(torch.from_numpy(x)).numpy()
+    assert np.corrcoef(mirror.ravel(), ref.ravel())[0, 1] > 0.999
+
+
+def test_mixed_precision_errors():
+    sd, calib = LeNet().state_dict(), frames(16, 6)[0]
+    bad = {"f32 not after an int8 Dense": (E.Conv2d("conv1"), E.ReLU(), E.MaxPool2(),
+                                           E.Conv2d("conv2"), E.MaxPool2(), E.Flatten(),
+                                           E.Dense("fc1", precision="f32"), E.ReLU(),
+                                           E.Dense("fc2", precision="f32")),
+           "int8 after f32": E.LENET_LAYERS[:6] + (E.Dense("fc1", precision="f32"), E.ReLU(),
+                                                    E.Dense("fc2")),
+           "conv": (E.Conv2d("conv1", precision="f32"),) + E.LENET_LAYERS[1:],
+           "unknown": E.LENET_LAYERS[:-1] + (E.Dense("fc2", precision="f16"),)}
+    for why, layers in bad.items():
+        with pytest.raises(ValueError, match="precision"):
+            E.build_network(layers, sd, E.LENET_INPUT_SHAPE, calib)

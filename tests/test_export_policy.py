@@ -23,6 +23,7 @@ CC = shutil.which("cc") or shutil.which("gcc")
 needs_cc = pytest.mark.skipif(CC is None, reason="no C compiler (cc/gcc) on PATH")
 FLAGS = ["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-O1"]
 SHIPPED = ("ppo-freq", "ppo-freq-duration")
+SEEDS = ("ppo-freq-seed1", "ppo-freq-seed2", "ppo-freq-duration-seed1", "ppo-freq-duration-seed2")
 
 DRIVER = r"""
 #include <stdio.h>
@@ -51,14 +52,14 @@ int main(int argc, char **argv) {   /* per frame: k, j, logits (f32), then the s
 
 @pytest.fixture(scope="module")
 def frames():
-    """(calibration, test) frames rendered by the shipped policies' env (one compile); the
-    test set also has uniform noise, black and white frames."""
+    """(calibration, test, rendered) frames rendered by the shipped policies' env (one
+    compile); the test set is 600 rendered frames, uniform noise, black and white frames."""
     env_cfg = load_policy(SHIPPED[1]).env_cfg
     calib = X.policy_frames(env_cfg, 1024, seed=0)         # = the exporter's default
-    rendered = X.policy_frames(env_cfg, 1024, seed=1)[:600]
+    rendered = X.policy_frames(env_cfg, 1024, seed=1)
     extra = np.random.default_rng(0).integers(0, 256, (30, 30, 40), dtype=np.uint8)
-    return calib, np.concatenate([rendered, extra, np.zeros((1, 30, 40), np.uint8),
-                                  np.full((1, 30, 40), 255, np.uint8)])
+    return calib, np.concatenate([rendered[:600], extra, np.zeros((1, 30, 40), np.uint8),
+                                  np.full((1, 30, 40), 255, np.uint8)]), rendered
 
 
 def jax_logits(pol, nvec, imgs):
@@ -104,7 +105,7 @@ def random_flat_policy():
 @needs_cc
 @pytest.mark.parametrize("name", [*SHIPPED, "random-flat"])
 def test_policy_c_matches_jax(tmp_path, frames, name):
-    calib, imgs = frames
+    calib, imgs, _ = frames
     pol = random_flat_policy() if name == "random-flat" else load_policy(name)
     ex = X.export_policy_header(pol, calib=calib)
     mode, n = pol.env_cfg.action_mode, sum(ex.action_nvec)
@@ -123,20 +124,43 @@ def test_policy_c_matches_jax(tmp_path, frames, name):
     np.testing.assert_array_equal(kj_q, actions(mirror, mode, ex.fixed_duration_index))
     if name == "random-flat":
         return
-    # int8 vs JAX on the rendered frames. Measured (600 frames): k 100 % (ppo-freq), 99.8 % and
-    # j 98.2 % (ppo-freq-duration; 4096 frames: k 99.7 %, j 98.2 %, closed loop 99.9 %, 99.3 %);
-    # every miss is a near-tie (reference logits within 0.08 of each other).
-    r = slice(0, 600)
-    agree_k = (kj_q[r, 0] == want[r, 0]).mean()
-    agree_j = (kj_q[r, 1] == want[r, 1]).mean()
-    print(f"{name}: int8 agreement k {agree_k:.4f} j {agree_j:.4f}")
-    assert agree_k >= 0.99 and agree_j >= 0.96, (agree_k, agree_j)
-    heads = [(0, 100)] + ([(100, 150)] if mode == "duration" else [])
-    for h, (a, b) in enumerate(heads):
-        rows = np.arange(len(imgs))[r]
-        gap = ref[rows, a + want[r, h]] - ref[rows, a + kj_q[r, h]]
-        assert gap.max() < 0.25, (h, gap.max())                # misses are near-ties only
-    assert np.abs(logits_q - ref)[r].mean() < 0.1
+    assert "favbot_policy_pi_w_q8" not in ex.header            # pi: float32 on the int8 path
+    assert "favbot_policy_dense_f32(favbot_policy_buf2_q8, 64, favbot_policy_pi_w_f32, " \
+           "favbot_policy_pi_b_q8" in ex.header
+    # int8 C vs JAX on the 600 rendered frames. Measured: k 100 %, j 100 % (all-int8 pi
+    # before: k 99.8 %, j 98.2 %)
+    check_int8_agreement(name, ref[:600], logits_q[:600], mode, ex.fixed_duration_index)
+
+
+def check_int8_agreement(name, ref, logits_q, mode, j_fixed, at_least=0.99):
+    """int8 path vs JAX on rendered frames: greedy agreement per head >= ``at_least``, misses
+    only near-ties (reference logits within 0.3; measured <= 0.23), logits close on average.
+    Measured, all six shipped policies (4096 rendered / 2048 closed-loop frames): k >= 99.49 /
+    99.76 %, j >= 99.44 / 99.90 % (all-int8 before: j 97.5-98.8 %)."""
+    want, got = actions(ref, mode, j_fixed), actions(logits_q, mode, j_fixed)
+    agree_k, agree_j = (got == want).mean(0)
+    rows, heads = np.arange(len(ref)), [0] + ([100] if mode == "duration" else [])
+    gaps = [(ref[rows, a + want[:, h]] - ref[rows, a + got[:, h]]).max()
+            for h, a in enumerate(heads)]
+    print(f"{name}: int8 agreement k {agree_k:.4f} j {agree_j:.4f}, largest miss gap "
+          f"{max(gaps):.3f}")
+    assert agree_k >= at_least and agree_j >= at_least, (agree_k, agree_j)
+    assert max(gaps) < 0.3, gaps                               # misses are near-ties only
+    assert np.abs(logits_q - ref).mean() < 0.05
+
+
+@pytest.mark.parametrize("name", SEEDS)
+def test_seed_variants_int8_agreement(frames, name):
+    """The -seed1/-seed2 policies: the int8 path (its numpy mirror, == C as tested above) vs
+    JAX on the 1024 rendered test frames. Measured: k >= 99.51 %, j >= 99.12 %; the bound is
+    0.985, not 0.99: a 1024-frame estimate of a ~0.5 % miss rate (4096 frames: >= 99.44 %)
+    has a standard error of ~0.2 %, and the frames follow the env's renderer."""
+    calib, _, rendered = frames
+    pol = load_policy(name)
+    ex = X.export_policy_header(pol, calib=calib)
+    check_int8_agreement(name, jax_logits(pol, ex.action_nvec, rendered),
+                         E.forward(ex.net, rendered, q8=True), pol.env_cfg.action_mode,
+                         ex.fixed_duration_index, at_least=0.985)
 
 
 def test_cli_exports_header_and_footprint(tmp_path, frames, capsys):
@@ -162,6 +186,11 @@ def test_cli_exports_header_and_footprint(tmp_path, frames, capsys):
     assert fp["params_sha256"] == X.params_sha256(pol.params)
     n_params = 16 * 8 + 8 + 72 * 16 + 16 + 864 * 64 + 64 + 64 * 150 + 150
     assert fp["f32"]["weights_bytes"] == 4 * n_params
+    n_int8 = 16 * 8 + 72 * 16 + 864 * 64                      # conv1, conv2, torso: int8
+    pi_f32 = 4 * (64 * 150 + 150)                              # pi: float, its own bias
+    assert fp["q8"]["weights_bytes"] == n_int8 + 8 * (8 + 16 + 64) + pi_f32
+    assert fp["both"]["flash_bytes"] < fp["f32"]["flash_bytes"] + fp["q8"]["flash_bytes"] \
+        - 4 * 64 * 150                                         # pi's weights stored once
     assert fp["q8"]["flash_bytes"] < fp["f32"]["flash_bytes"] < 0.5 * fp["flash_limit_bytes"]
     assert fp["both"]["ram_bytes"] < 0.1 * fp["ram_limit_bytes"]
     assert "nRF52840" in printed and "favbot_policy_act_q8 (int8)" in printed
