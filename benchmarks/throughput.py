@@ -1,11 +1,12 @@
 """Env throughput: the JAX batch vs the numpy/opencv twin, plus the adapters; and a soak run.
 
-    JAX_PLATFORMS=cpu python benchmarks/throughput.py [--steps 64] [--devices 2]
+    JAX_PLATFORMS=cpu python benchmarks/throughput.py [--steps 64] [--devices 2] [--warm 320]
     JAX_PLATFORMS=cpu python benchmarks/throughput.py --soak 100000000
 
 (a) env steps/s of ``AutoReset(FavbotEnv(), n)`` for n = 1024 and 4096, random actions,
     the whole rollout inside ``jit`` + ``lax.scan``, uint8 frames, compile time apart; the
-    batch is split over ``--devices`` host devices with ``shard_map`` (one per core);
+    batch is split over ``--devices`` host devices with ``shard_map`` (one per core); with
+    ``--warm N`` also batch 4096 from a state N steps in (auto-resets in every step);
 (b) the gymnasium VectorEnv and SB3 VecEnv (``benchmarks/adapter_throughput.py``);
 (c) the numpy/opencv twin (numpy physics + opencv camera) as one env in a Python loop.
 The last line is JSON: {"jax_steps_per_s", "reference_steps_per_s", "ratio", ...}.
@@ -28,8 +29,13 @@ def _setup(devices: int) -> None:
         os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " " + flag).strip()
 
 
-def make_rollout(env_cfg, n: int, steps: int, devices: int, check_finite: bool = False):
-    """Jitted (key) -> (done count, obs checksum, nonfinite count) over a sharded batch."""
+def make_rollout(env_cfg, n: int, steps: int, devices: int, check_finite: bool = False, warm: int = 0):
+    """Jitted (key) -> (done count, obs checksum, nonfinite count) over a sharded batch.
+
+    ``warm > 0``: the rollout starts from the state after ``warm`` untimed steps (drawn
+    once, from key 0), so episodes are out of step and auto-resets happen all along, as in
+    a long training run; from a fresh reset the first time-outs come after ~65 steps.
+    """
     import jax
     import jax.numpy as jnp
     from jax.sharding import Mesh, PartitionSpec as P
@@ -45,10 +51,7 @@ def make_rollout(env_cfg, n: int, steps: int, devices: int, check_finite: bool =
         leaves = [x for x in jax.tree_util.tree_leaves(tree) if jnp.issubdtype(x.dtype, jnp.floating)]
         return sum(jnp.sum(~jnp.isfinite(x)) for x in leaves)
 
-    def roll_local(key):
-        key = jax.random.fold_in(key[0], jax.lax.axis_index("b"))
-        state = env.reset(key)
-
+    def scan(state, key, length):
         def body(carry, k):
             state, bad = carry
             a = jax.random.randint(k, (local, len(nvec)), 0, jnp.asarray(nvec))
@@ -57,17 +60,44 @@ def make_rollout(env_cfg, n: int, steps: int, devices: int, check_finite: bool =
             if check_finite:
                 bad = bad + nonfinite((state.reward, state.pipeline_state, state.metrics))
             return (state, bad), state.done.sum()
-        (state, bad), done = jax.lax.scan(body, (state, jnp.int32(0)), jax.random.split(key, steps))
+        return jax.lax.scan(body, (state, jnp.int32(0)), jax.random.split(key, length))
+
+    def local_key(key):
+        return jax.random.fold_in(key[0], jax.lax.axis_index("b"))
+
+    def roll_local(key):
+        key = local_key(key)
+        (state, bad), done = scan(env.reset(key), key, steps)
+        return done.sum()[None], state.obs.astype(jnp.uint32).sum()[None], bad[None]
+
+    def warm_local(key):
+        key = local_key(key)
+        (state, _), _ = scan(env.reset(key), key, warm)
+        return state
+
+    def roll_from_local(state, key):
+        (state, bad), done = scan(state, local_key(key), steps)
         return done.sum()[None], state.obs.astype(jnp.uint32).sum()[None], bad[None]
 
     mesh = Mesh(jax.devices()[:devices], ("b",))
-    sharded = jax.shard_map(roll_local, mesh=mesh, in_specs=P("b"), out_specs=P("b"), check_vma=False)
-    return jax.jit(lambda key: sharded(jnp.stack([key] * devices)))
+
+    def shard(f, n_in):
+        return jax.shard_map(f, mesh=mesh, in_specs=(P("b"),) * n_in, out_specs=P("b"), check_vma=False)
+
+    def keys(key):
+        return jnp.stack([key] * devices)
+
+    if not warm:
+        sharded = shard(roll_local, 1)
+        return jax.jit(lambda key: sharded(keys(key)))
+    state = jax.jit(lambda key: shard(warm_local, 1)(keys(key)))(jax.random.PRNGKey(0))
+    roll_from = jax.jit(lambda state, key: shard(roll_from_local, 2)(state, keys(key)))
+    return lambda key: roll_from(state, key)
 
 
-def jax_rate(env_cfg, n: int, steps: int, devices: int) -> tuple[float, float]:
+def jax_rate(env_cfg, n: int, steps: int, devices: int, warm: int = 0) -> tuple[float, float]:
     import jax
-    roll = make_rollout(env_cfg, n, steps, devices)
+    roll = make_rollout(env_cfg, n, steps, devices, warm=warm)
     t0 = time.perf_counter()
     jax.block_until_ready(roll(jax.random.PRNGKey(0)))
     compile_s = time.perf_counter() - t0
@@ -109,6 +139,8 @@ def main(argv=None) -> dict:
     ap.add_argument("--devices", type=int, default=2, help="host devices (cores) to shard over")
     ap.add_argument("--soak", type=int, default=0, help="run this many steps at extreme randomisation")
     ap.add_argument("--skip-adapters", action="store_true")
+    ap.add_argument("--warm", type=int, default=0,
+                    help="also time batch 4096 from the state after this many steps (episodes out of step)")
     args = ap.parse_args(argv)
     _setup(args.devices)
     from favbot_rl.envs.config import EnvConfig, ScenarioConfig
@@ -137,6 +169,11 @@ def main(argv=None) -> dict:
         rate, comp = jax_rate(EnvConfig(), n, args.steps, args.devices)
         res[n] = rate
         print(f"jax batch {n:5d} on {args.devices} device(s): {rate:,.0f} env-steps/s (compile {comp:.1f} s)")
+    if args.warm:
+        rate, comp = jax_rate(EnvConfig(), 4096, args.steps, args.devices, warm=args.warm)
+        res["warm"] = rate
+        print(f"jax batch  4096 on {args.devices} device(s), after {args.warm} warm-up steps: "
+              f"{rate:,.0f} env-steps/s (compile {comp:.1f} s)")
     ref = reference_rate()
     print(f"numpy/opencv twin, single env, python loop: {ref:,.1f} env-steps/s")
     adapters = {}
@@ -144,10 +181,12 @@ def main(argv=None) -> dict:
         sys.path.insert(0, os.path.dirname(__file__))
         import adapter_throughput
         adapters = adapter_throughput.main(["--num-envs", "1024", "--steps", "20", "--windows", "3"])
-    best = max(res.values())
+    best = max(res[1024], res[4096])
     out = {"jax_steps_per_s": round(best), "reference_steps_per_s": round(ref, 1),
            "ratio": round(best / ref, 1), "jax_1024": round(res[1024]), "jax_4096": round(res[4096]),
-           "devices": args.devices, **{k: v for k, v in adapters.items() if k.endswith("steps_per_s")}}
+           "devices": args.devices, **({"jax_4096_warm": round(res["warm"]), "warm_steps": args.warm}
+                                       if args.warm else {}),
+           **{k: v for k, v in adapters.items() if k.endswith("steps_per_s")}}
     print(json.dumps(out))
     return out
 

@@ -19,7 +19,12 @@ pentagram) hold: clip(sum of their coverages - 3), see ``_star_coverage``. Floor
 background split at the horizon row. Brightness/contrast tone the four grey levels
 (compositing is affine); sensor noise is a counter-based integer hash (lowbias32) of
 (pixel, seed), triangular from two 16-bit halves. Default regular star, per pixel: 9
-lines (2 mul + 2 add) and ~35 compare/select/add ops in one XLA loop over the flat frame.
+lines (2 fused multiply-adds) and ~30 compare/select/add ops in one XLA loop over the
+frame; rows the card's image cannot reach (``_card_rows``) take the background without
+the coverage arithmetic (a select whose condition is constant along a row: same pixels,
+and the compiler branches on it). Per frame, the geometry is a few hundred scalar ops,
+vectorised over the batch; its sines and cosines are polynomials (``_sincos``) computed
+once (``_materialise``).
 
 Accuracy: coverage is approximate within about a pixel of the tips (low) and notches
 (high), so stars under ~2 px fade early (printed "ink" vs exact: 10.6/10.9 px at 30 cm,
@@ -31,7 +36,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Literal
+from typing import Literal, NamedTuple
 
 import jax
 import jax.numpy as jnp
@@ -154,31 +159,41 @@ class CameraConfig:
 
 # ---------------------------------------------------------------- GEOMETRY (per frame)
 
+def _is_zero(x):
+    return isinstance(x, float) and x == 0.0
+
+
+def _is_one(x):
+    return isinstance(x, float) and x == 1.0
+
+
 def _dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    """Dot product of 3-tuples whose entries may be Python floats: terms with a literal
+    0.0 are dropped and literal 1.0 factors not multiplied (fewer per-frame ops)."""
+    terms = [y if _is_one(x) else x if _is_one(y) else x * y
+             for x, y in zip(a, b) if not (_is_zero(x) or _is_zero(y))]
+    return sum(terms[1:], terms[0]) if terms else 0.0
 
 
-def camera_axes(pose, params: CameraParams):
-    """Camera centre and world-frame forward, right, down unit vectors (3-tuples)."""
-    c, s = jnp.cos(pose[2]), jnp.sin(pose[2])
-    cp, sp = jnp.cos(params.pitch_rad), jnp.sin(params.pitch_rad)
+def camera_axes(pose, params: CameraParams, trig=None):
+    """Camera centre and world-frame forward, right, down unit vectors (3-tuples; exact
+    zeros are Python floats). ``trig``: precomputed (cos, sin) of (heading, pitch)."""
+    (c, cp), (s, sp) = trig if trig is not None else (
+        (jnp.cos(pose[2]), jnp.cos(params.pitch_rad)), (jnp.sin(pose[2]), jnp.sin(params.pitch_rad)))
     centre = (pose[0] + params.cam_offset_cm * c, pose[1] + params.cam_offset_cm * s,
               params.height_cm + 0.0 * c)
-    fwd = (c * cp, s * cp, -sp)
-    right = (s, -c, 0.0 * c)
-    down = (-c * sp, -s * sp, -cp)
-    return centre, fwd, right, down
+    return centre, (c * cp, s * cp, -sp), (s, -c, 0.0), (-c * sp, -s * sp, -cp)
 
 
-def target_plane(target, params: CameraParams, mode: str):
-    """Star centre and the card plane's axes e1 (card 'x'), e2 (card 'up'), normal."""
-    c, s = jnp.cos(target[2]), jnp.sin(target[2])
-    zero = 0.0 * c
+def target_plane(target, params: CameraParams, mode: str, trig=None):
+    """Star centre and the card plane's axes e1 (card 'x'), e2 (card 'up'), normal.
+    ``trig``: precomputed (cos, sin) of the facing."""
+    c, s = trig if trig is not None else (jnp.cos(target[2]), jnp.sin(target[2]))
     if mode == "upright":
-        origin = (target[0], target[1], params.star_height_cm + zero)
-        return origin, (-s, c, zero), (zero, zero, 1.0 + zero), (c, s, zero)
+        origin = (target[0], target[1], params.star_height_cm + 0.0 * c)
+        return origin, (-s, c, 0.0), (0.0, 0.0, 1.0), (c, s, 0.0)
     if mode == "floor":
-        return (target[0], target[1], zero), (s, -c, zero), (c, s, zero), (zero, zero, 1.0 + zero)
+        return (target[0], target[1], 0.0 * c), (s, -c, 0.0), (c, s, 0.0), (0.0, 0.0, 1.0)
     raise ValueError(f"unknown camera mode {mode!r}; expected 'upright' or 'floor'")
 
 
@@ -189,12 +204,6 @@ def star_vertices(outer, ratio):
     tips = outer * jnp.stack([np.cos(phi), np.sin(phi)], -1)
     inner = (outer * ratio) * jnp.stack([np.cos(phi + np.pi / 5), np.sin(phi + np.pi / 5)], -1)
     return tips, inner
-
-
-def _edge_lines(p, q):
-    """Coefficients (a, b, c) with a*s + b*t + c >= 0 left of the directed edge p -> q."""
-    a, b = p[..., 1] - q[..., 1], q[..., 0] - p[..., 0]
-    return a, b, -(a * p[..., 0] + b * p[..., 1])
 
 
 def n_star_lines(static: CameraStatic) -> int:
@@ -209,33 +218,81 @@ def inner_ratio(params: CameraParams, static: CameraStatic):
     return PENTAGRAM_RATIO if static.star == "pentagram" else params.star_inner_ratio
 
 
+_PHI = np.pi / 2 + 2 * np.pi * np.arange(5) / 5
+_TIPS = np.stack([np.cos(_PHI), np.sin(_PHI)], -1)                     # unit tip radius
+_INNER = np.stack([np.cos(_PHI + np.pi / 5), np.sin(_PHI + np.pi / 5)], -1)  # unit inner radius
+
+
+def _unit_edge(p, q):
+    """(a, b, c) with a*s + b*t + c >= 0 left of the directed edge p -> q (numpy rows)."""
+    a, b = p[..., 1] - q[..., 1], q[..., 0] - p[..., 0]
+    return a, b, -(a * p[..., 0] + b * p[..., 1])
+
+
 def _plane_lines(params: CameraParams, static: CameraStatic):
-    """Plane lines (a, b, c) with a*s + b*t + c >= 0 inside: the star's (pentagram: 5
-    tip-right edges, each running on to tip k+2; general: 5 tip-left then 5 tip-right
-    edges), then the 4 card edges (left, right, bottom, top); and the card's half-width,
-    top and bottom (upright cards stop at the floor)."""
-    tips, inner = star_vertices(params.star_outer_cm, inner_ratio(params, static))
-    lines = [_edge_lines(tips, inner)]  # tip k -> inner vertex k
-    if n_star_lines(static) == 10:
-        lines.insert(0, _edge_lines(jnp.roll(inner, 1, axis=0), tips))  # inner k-1 -> tip k
+    """Plane lines (a, b, c) with a*s + b*t + c >= 0 inside, as lists of scalars (Python
+    floats where constant): the star's (pentagram: 5 tip-right edges, each running on to
+    tip k+2; general: 5 tip-left then 5 tip-right edges), scaled by 1 / star_outer_cm
+    (the ramps are normalised later), then the 4 card edges (left, right, bottom, top);
+    and the card's half-width, top and bottom (upright cards stop at the floor)."""
+    outer = params.star_outer_cm
+    if n_star_lines(static) == 5:
+        a, b, c = _unit_edge(_TIPS, PENTAGRAM_RATIO * _INNER)  # tip k -> inner vertex k
+        star = [(float(a[k]), float(b[k]), float(c[k]) * outer) for k in range(5)]
+    else:
+        r = params.star_inner_ratio
+        tip_left = [(_INNER[k - 1], _TIPS[k]) for k in range(5)]   # inner k-1 -> tip k
+        tip_right = [(_TIPS[k], _INNER[k]) for k in range(5)]      # tip k -> inner k
+        star = []
+        for k, (p, q) in enumerate(tip_left + tip_right):
+            p = (r * p[0], r * p[1]) if k < 5 else (float(p[0]), float(p[1]))
+            q = (r * q[0], r * q[1]) if k >= 5 else (float(q[0]), float(q[1]))
+            a, b = p[1] - q[1], q[0] - p[0]
+            star.append((a, b, -(a * p[0] + b * p[1]) * outer))
     cw, ch = params.card_half_width_cm, params.card_half_height_cm
     bottom = jnp.maximum(-ch, -params.star_height_cm) if static.mode == "upright" else -ch
-    one, zero = jnp.ones_like(cw), jnp.zeros_like(cw)
-    lines.append((jnp.stack([one, -one, zero, zero]), jnp.stack([zero, zero, one, -one]),
-                  jnp.stack([cw, cw, -bottom, ch])))
-    return tuple(jnp.concatenate(parts) for parts in zip(*lines)), (cw, ch, bottom)
+    card = [(1.0, 0.0, cw), (-1.0, 0.0, cw), (0.0, 1.0, -bottom), (0.0, -1.0, ch)]
+    return star + card, (cw, ch, bottom)
+
+
+def _lin(a, x, b, y, c, z):
+    """a*x + b*y + c*z skipping Python-literal zeros and unit factors."""
+    return _dot((a, b, c), (x, y, z))
+
+
+class _Frame(NamedTuple):
+    """Per-frame numbers of the pixel pass (each a scalar per frame)."""
+    alpha: tuple        # (lines,) ramp = alpha*u + beta*v + gamma, u, v in (sub-)pixels
+    beta: tuple
+    gamma: tuple
+    sigma: jnp.ndarray  # +-1: general star ramps are 0.5 + sigma * distance
+    thin: jnp.ndarray   # card's smaller extent in (sub-)pixels when under 1 (else 1)
+    levels: tuple       # floor, background, card, star: output units incl. rounding, noise offset
+    horizon: jnp.ndarray  # image row of the horizon
+    noise_scale: jnp.ndarray
+    word: jnp.ndarray   # mixed 32-bit seed word of the noise
+    rows: tuple         # (lo, hi): rows outside [lo, hi) have no card or star coverage
 
 
 def _image_lines(pose, target, params: CameraParams, static: CameraStatic):
     """Each plane line as ramp = 0.5 + signed pixel distance = alpha*u + beta*v + gamma.
 
-    Returns alpha, beta, gamma (n_star_lines + 4,) for u, v in output pixels (distances in
-    sub-pixels when supersampling; a hidden card or star has its ramps pushed out of
-    reach), sigma (+-1, general star only: star ramps are 0.5 + sigma * distance), and
-    ``thin``, the card's smaller extent in (sub-)pixels when under 1 (else 1).
+    Returns alpha, beta, gamma (lists of n_star_lines + 4 scalars) for u, v in output
+    pixels (distances in sub-pixels when supersampling; a hidden card or star has its
+    ramps pushed out of reach), sigma (+-1, general star only: star ramps are 0.5 + sigma
+    * distance), ``thin``, the card's smaller extent in (sub-)pixels when under 1 (else
+    1), the focal length and the pitch's cos and sin (for the horizon), and the rows
+    [lo, hi) the card's image may reach (``_card_rows``).
+
+    Per-frame scalar work (vectorised over the batch by vmap); the sines and cosines and
+    the plane coefficients every line needs are computed once (``_materialise``), so XLA
+    does not re-derive them in every fusion that reads one (it did: 30 copies).
     """
-    centre, fwd, right, down = camera_axes(pose, params)
-    origin, e1, e2, normal = target_plane(target, params, static.mode)
+    ang = jnp.stack(jnp.broadcast_arrays(pose[2], target[2], params.pitch_rad, 0.5 * params.hfov_rad))
+    cos, sin = _materialise(_sincos(ang))
+    fx = (0.5 * static.cols) * cos[3] / sin[3]
+    centre, fwd, right, down = camera_axes(pose, params, ((cos[0], cos[2]), (sin[0], sin[2])))
+    origin, e1, e2, normal = target_plane(target, params, static.mode, (cos[1], sin[1]))
     delta = tuple(c - o for c, o in zip(centre, origin))
     h = -_dot(delta, normal)
     d1, d2 = _dot(delta, e1), _dot(delta, e2)
@@ -243,39 +300,137 @@ def _image_lines(pose, target, params: CameraParams, static: CameraStatic):
     # component is > 0 exactly for points in front of the camera), as coefficients of
     # (1, U, V): S = h (d1 (d.n) + h (d.e1)), T = h (d2 (d.n) + h (d.e2)), W = h (d.n).
     basis = (fwd, right, down)
-    n_c = jnp.stack([_dot(b, normal) for b in basis])
-    s_c = h * (d1 * n_c + h * jnp.stack([_dot(b, e1) for b in basis]))
-    t_c = h * (d2 * n_c + h * jnp.stack([_dot(b, e2) for b in basis]))
-    w_c = h * n_c
-    (a, b, c), (cw, ch, bottom) = _plane_lines(params, static)
-    coef = a[:, None] * s_c + b[:, None] * t_c + c[:, None] * w_c  # (lines, 3): 1, U, V
-    fx = params.focal_px(static.cols)
-    alpha, beta = coef[:, 1] / fx, coef[:, 2] / fx
-    gamma = coef[:, 0] - alpha * (0.5 * static.cols) - beta * (0.5 * static.rows)
+    n_c = [_dot(b, normal) for b in basis]
+    e1_c = [_dot(b, e1) for b in basis]
+    e2_c = [_dot(b, e2) for b in basis]
+    s_c = [_hd(h, d1, n, e) for n, e in zip(n_c, e1_c)]
+    t_c = [_hd(h, d2, n, e) for n, e in zip(n_c, e2_c)]
+    w_c = [0.0 if _is_zero(n) else h * n for n in n_c]
+    s_c, t_c, w_c, fx = _materialise((s_c, t_c, w_c, fx))
+    lines, (cw, ch, bottom) = _plane_lines(params, static)
     n_star = n_star_lines(static)
+    inv_fx = 1.0 / fx
     sigma = jnp.where(inner_ratio(params, static) <= PENTAGRAM_RATIO, 1.0, -1.0)
-    sign = jnp.concatenate([jnp.full(n_star, sigma), jnp.ones(4)])
-    scale = sign * static.supersample * jax.lax.rsqrt(alpha * alpha + beta * beta + 1e-30)
+    half_c, half_r = 0.5 * static.cols, 0.5 * static.rows
+    alpha, beta, gamma = [], [], []
+    for i, (a, b, c) in enumerate(lines):
+        co = [_lin(a, s_c[k], b, t_c[k], c, w_c[k]) for k in range(3)]  # coefficients of 1, U, V
+        al, be = co[1] * inv_fx, co[2] * inv_fx
+        ga = co[0] - al * half_c - be * half_r
+        scale = static.supersample * jax.lax.rsqrt(al * al + be * be + 1e-30)
+        if i < n_star:
+            scale = sigma * scale
+        alpha.append(al * scale)
+        beta.append(be * scale)
+        gamma.append(ga * scale + 0.5)
     # Rays meeting the plane behind the camera see every test flipped, and no point is
     # outside all 4 card edges (or 4 of the 5 bent lines): such pixels stay empty while
     # some card corner is in front of the camera (checked here) and the card's mirror
     # image is wider than a pixel.
     depth0, depth1, depth2 = _dot(delta, fwd), _dot(e1, fwd), _dot(e2, fwd)
-    corner_depth = [-depth0 + sx * cw * depth1 + ty * depth2 for sx in (-1, 1) for ty in (ch, bottom)]
-    card_vis = (jnp.abs(h) > EDGE_ON_CM) & (jnp.max(jnp.stack(corner_depth)) > 0.0)
+    corner = -depth0 + cw * jnp.abs(depth1) + jnp.maximum(ch * depth2, bottom * depth2)
+    card_vis = (jnp.abs(h) > EDGE_ON_CM) & (corner > 0.0)
     star_vis = card_vis & (h < -EDGE_ON_CM)  # printed face towards the camera
-    alpha, beta, gamma = alpha * scale, beta * scale, gamma * scale + 0.5
     # A card thinner than a pixel (far, and flat or edge-on) covers at most its width:
     # the card's width and height in (sub-)pixels through the star centre's image.
-    u0 = 0.5 * static.cols + fx * _dot(delta, right) / jnp.where(depth0 < 0, depth0, -1.0)
-    v0 = 0.5 * static.rows + fx * _dot(delta, down) / jnp.where(depth0 < 0, depth0, -1.0)
-    dist0 = alpha[n_star:] * u0 + beta[n_star:] * v0 + gamma[n_star:] - 0.5
+    front = depth0 < 0
+    inv_d = fx / jnp.where(front, depth0, -1.0)
+    u0 = half_c + _dot(delta, right) * inv_d
+    v0 = half_r + _dot(delta, down) * inv_d
+    dist0 = [alpha[i] * u0 + beta[i] * v0 + gamma[i] - 0.5 for i in range(n_star, n_star + 4)]
     thin = jnp.minimum(dist0[0] + dist0[1], dist0[2] + dist0[3])
-    thin = jnp.where(depth0 < 0, jnp.maximum(thin, 0.0), 1.0)  # star centre in front
+    thin = jnp.where(front, jnp.maximum(thin, 0.0), 1.0)  # star centre in front
+    rows_lo, rows_hi = _card_rows(alpha[n_star:], beta[n_star:], gamma[n_star:], static, card_vis,
+                                  -depth0 - cw * jnp.abs(depth1) + jnp.minimum(ch * depth2, bottom * depth2))
     # Hidden card or star: push their lines' ramps to "all outside" (per frame, not pixel).
-    hide = jnp.concatenate([jnp.where(star_vis, 0.0, -HIDE * sigma) * jnp.ones(n_star),
-                            jnp.where(card_vis, 0.0, -HIDE) * jnp.ones(4)])
-    return alpha, beta, gamma + hide, sigma, thin
+    hide_star = jnp.where(star_vis, 0.0, -HIDE * sigma)
+    hide_card = jnp.where(card_vis, 0.0, -HIDE)
+    gamma = [g + (hide_star if i < n_star else hide_card) for i, g in enumerate(gamma)]
+    return alpha, beta, gamma, sigma, thin, fx, (cos[2], sin[2]), (rows_lo, rows_hi)
+
+
+#: Pixels (beyond the half-pixel ramps) by which the rows given to the coverage pass
+#: exceed the card's image: room for the star's tip approximation (~1 px) and rounding.
+ROW_MARGIN = 2.0
+
+
+def _card_rows(a, b, g, static: CameraStatic, card_vis, min_depth):
+    """Rows [lo, hi) outside which every card (and so star) coverage is exactly 0.
+
+    The card ramps (left, right, bottom, top) are > 0 only inside the quad whose sides are
+    their zero lines (the card's image grown by half a pixel along each edge normal); its
+    corners are where adjacent zero lines meet. Valid while the whole card is in front of
+    the camera; otherwise (or for a degenerate quad) every row. No rows for a hidden card
+    or one whose grown image misses the frame.
+    """
+    us, vs, ok = [], [], card_vis & (min_depth > 1e-3)
+    for i in (0, 1):          # left, right
+        for j in (2, 3):      # bottom, top
+            det = a[i] * b[j] - a[j] * b[i]
+            good = jnp.abs(det) > 1e-9
+            inv = 1.0 / jnp.where(good, det, 1.0)
+            us.append((b[i] * g[j] - b[j] * g[i]) * inv)
+            vs.append((a[j] * g[i] - a[i] * g[j]) * inv)
+            ok = ok & good
+    u_lo, u_hi = jnp.min(jnp.stack(us)) - ROW_MARGIN, jnp.max(jnp.stack(us)) + ROW_MARGIN
+    v_lo, v_hi = jnp.min(jnp.stack(vs)) - ROW_MARGIN, jnp.max(jnp.stack(vs)) + ROW_MARGIN
+    seen = (u_hi > 0.0) & (u_lo < static.cols) & (v_hi > 0.0) & (v_lo < static.rows)
+    big = 1e6
+    lo = jnp.where(ok, v_lo, jnp.where(card_vis, -big, big))
+    hi = jnp.where(ok, jnp.where(seen, v_hi, -big), jnp.where(card_vis, big, -big))
+    return lo, hi
+
+
+# Cephes sinf/cosf minimax polynomials on [-pi/4, pi/4] and a 3-part pi/2 (Cody-Waite).
+_PIO2 = (1.5703125, 4.837512969970703125e-4, 7.54978995489188216e-8)
+_SIN = (-1.9515295891e-4, 8.3321608736e-3, -1.6666654611e-1)
+_COS = (2.443315711809948e-5, -1.388731625493765e-3, 4.166664568298827e-2)
+
+
+def _sincos(x):
+    """cos(x), sin(x) of float32 x within ~2 ulp for |x| < 1e4 rad (degrading slowly
+    beyond): plain arithmetic that XLA vectorises; its cos/sin are scalar library calls
+    (~8 ns each on x86, as much as the rest of the per-frame geometry)."""
+    j = jnp.round(x * np.float32(2.0 / np.pi))
+    r = ((x - j * _PIO2[0]) - j * _PIO2[1]) - j * _PIO2[2]
+    z = r * r
+    s = r + r * z * ((_SIN[0] * z + _SIN[1]) * z + _SIN[2])
+    c = 1.0 - 0.5 * z + z * z * ((_COS[0] * z + _COS[1]) * z + _COS[2])
+    q = j.astype(jnp.int32) & 3  # quadrant
+    swap = (q & 1) == 1
+    sin_, cos_ = jnp.where(swap, c, s), jnp.where(swap, s, c)
+    return jnp.where((q + 1) & 2 == 2, -cos_, cos_), jnp.where(q & 2 == 2, -sin_, sin_)
+
+
+def _materialise(tree):
+    """Identity on the float32 leaves of ``tree`` that makes XLA compute each of them once.
+
+    XLA (CPU) fuses a cheap-looking producer into every consumer fusion, so the sines and
+    cosines of the frame were re-derived in ~30 fusions per frame (a quarter of the
+    render). A matrix product is a fusion boundary: the leaves are stacked and multiplied
+    by the identity (exact for finite values), and the consumers read the product.
+    (``optimization_barrier`` does not help: XLA removes it before fusion.)"""
+    leaves, treedef = jax.tree.flatten(tree)
+    idx = [i for i, x in enumerate(leaves)
+           if not isinstance(x, float) and jnp.asarray(x).dtype == jnp.float32]
+    if not idx:
+        return tree
+    vals = jnp.stack(jnp.broadcast_arrays(*[leaves[i] for i in idx]))
+    vals = jnp.dot(jnp.eye(len(idx), dtype=jnp.float32), vals, precision=jax.lax.Precision.HIGHEST)
+    for j, i in enumerate(idx):
+        leaves[i] = vals[j]
+    return jax.tree.unflatten(treedef, leaves)
+
+
+def _hd(h, d, n, e):
+    """h * (d * n + h * e), skipping Python-literal zeros."""
+    if _is_zero(n) and _is_zero(e):
+        return 0.0
+    if _is_zero(n):
+        return h * (h * e)
+    if _is_zero(e):
+        return h * (d * n)
+    return h * (d * n + h * e)
 
 
 def _mix32(x):
@@ -301,6 +456,16 @@ def _levels(params: CameraParams, offset=0.0):
     levels = (params.floor_level, params.background_level, params.card_level, params.star_level)
     return [255.0 * (params.brightness + 0.5 + params.contrast * (lv - 0.5)) + 0.5 + offset
             for lv in levels]
+
+
+def _frame(pose, target, params: CameraParams, seed, static: CameraStatic) -> _Frame:
+    """All per-frame numbers of the pixel pass."""
+    alpha, beta, gamma, sigma, thin, fx, (cp, sp), rows = _image_lines(pose, target, params, static)
+    noise_scale = 255.0 * params.noise_std / TRI_STD
+    levels = _levels(params, -65535.0 * noise_scale)
+    horizon = 0.5 * static.rows - fx * sp / cp
+    return _Frame(tuple(alpha), tuple(beta), tuple(gamma), sigma, thin, tuple(levels), horizon,
+                  noise_scale, seed_word(seed), rows)
 
 
 # ---------------------------------------------------------------- RENDER
@@ -335,42 +500,72 @@ def _star_coverage(ramp, sigma):
     return sigma * total + jnp.where(sigma > 0, -3.0, 2.0)
 
 
+def _background(fr: _Frame, v, k: int):
+    """Floor / background level at sample rows ``v`` (split at the horizon, anti-aliased)."""
+    floor_l, back_l = fr.levels[0], fr.levels[1]
+    return back_l + (floor_l - back_l) * _clip01(0.5 + (v - fr.horizon) * k)
+
+
+def _shade(fr: _Frame, u, v, k: int, n_star: int):
+    """Grey level (before noise) at sample points (u, v), arrays of constants."""
+    card_l, star_l = fr.levels[2], fr.levels[3]
+    ramp = [fr.alpha[i] * u + (fr.beta[i] * v + fr.gamma[i]) for i in range(len(fr.alpha))]
+    star = _clip01(_star_coverage(ramp[:n_star], fr.sigma))
+    card = _min(_min(ramp[n_star], ramp[n_star + 1]), _min(ramp[n_star + 2], ramp[n_star + 3]))
+    card = _clip01(_min(card, fr.thin))
+    img = _background(fr, v, k)
+    img = img + (card_l - img) * card
+    return img + (star_l - img) * star
+
+
+def _noise_and_quantise(img, fr: _Frame, pix):
+    """Add the hash noise of pixels ``pix`` (constant uint32 pixel index * GOLDEN) and
+    round to uint8 (the levels carry the + 0.5: truncation rounds)."""
+    bits = _mix32(pix + fr.word)
+    tri = ((bits & jnp.uint32(0xFFFF)) + (bits >> 16)).astype(jnp.int32)  # 0..131070
+    img = img + tri.astype(jnp.float32) * fr.noise_scale
+    # XLA's float -> uint8 conversion saturates (below 0 and NaN -> 0, above 255 -> 255;
+    # tested in tests/test_camera.py), the clip the old code did by hand.
+    return img.astype(jnp.uint8)
+
+
 def render(pose, target, params: CameraParams, seed, static: CameraStatic = CameraStatic()):
     """One camera frame, ``jnp.uint8 (rows, cols)``; pure, jittable, vmappable.
 
     pose (3,) = (x, y, theta) of the robot; target (3,) = (x, y, facing) of the star;
     seed: uint32 scalar or small int array, the only source of sensor noise.
     """
+    return _render(pose, target, params, seed, static)
+
+
+def _render(pose, target, params: CameraParams, seed, static: CameraStatic, skip_rows: bool = True):
+    """``render``; ``skip_rows=False`` runs the coverage pass on every row (tests)."""
     pose, target = jnp.asarray(pose, jnp.float32), jnp.asarray(target, jnp.float32)
     k, rows, cols = static.supersample, static.rows, static.cols
-    alpha, beta, gamma, sigma, thin = _image_lines(pose, target, params, static)
+    fr = _frame(pose, target, params, seed, static)
     n_star = n_star_lines(static)
-    noise_scale = 255.0 * params.noise_std / TRI_STD
-    floor_l, back_l, card_l, star_l = _levels(params, -65535.0 * noise_scale)
-    horizon = 0.5 * rows - params.focal_px(cols) * jnp.tan(params.pitch_rad)
-
-    def shade(u, v):  # grey level at sample points (u, v), flat (rows * cols,) constants
-        ramp = [alpha[i] * u + (beta[i] * v + gamma[i]) for i in range(alpha.shape[0])]
-        star = _clip01(_star_coverage(ramp[:n_star], sigma))
-        card = _min(_min(ramp[n_star], ramp[n_star + 1]), _min(ramp[n_star + 2], ramp[n_star + 3]))
-        card = _clip01(_min(card, thin))
-        img = back_l + (floor_l - back_l) * _clip01(0.5 + (v - horizon) * k)
-        img = img + (card_l - img) * card
-        return img + (star_l - img) * star
-
-    # Flat pixel order: one long vectorised loop per frame, per-frame scalars hoisted;
-    # supersampling adds k * k sample offsets inside the same loop (nothing stored).
-    u = np.tile(np.arange(cols, dtype=np.float32), rows)
-    v = np.repeat(np.arange(rows, dtype=np.float32), cols)
+    # One vectorised loop over the frame's pixels, per-frame numbers hoisted out of it;
+    # supersampling adds k * k sample offsets inside the same loop (nothing stored). The
+    # column and row coordinates are broadcast (not full constant frames), so row terms
+    # can be hoisted out of the loop along a row.
+    u = np.arange(cols, dtype=np.float32)[None, :]
+    v = np.arange(rows, dtype=np.float32)[:, None]
     offsets = (np.arange(k, dtype=np.float32) + 0.5) / k
-    samples = [shade(u + du, v + dv) for dv in offsets for du in offsets]
-    img = samples[0] if k == 1 else sum(samples[1:], samples[0]) * (1.0 / (k * k))
-
-    pix = np.arange(rows * cols, dtype=np.uint32) * np.uint32(GOLDEN)
-    bits = _mix32(jnp.asarray(pix) + seed_word(seed))
-    tri = ((bits & jnp.uint32(0xFFFF)) + (bits >> 16)).astype(jnp.int32)  # 0..131070
-    img = img + tri.astype(jnp.float32) * noise_scale
-    return _min(_max(img, 0.0), 255.99).astype(jnp.uint8).reshape(rows, cols)
+    samples = [_shade(fr, u + du, v + dv, k, n_star) for dv in offsets for du in offsets]
+    backs = [_background(fr, v + dv, k) for dv in offsets for du in offsets]
+    if k > 1:
+        samples = [sum(samples[1:], samples[0]) * (1.0 / (k * k))]
+        backs = [sum(backs[1:], backs[0]) * (1.0 / (k * k))]
+    # Rows the card cannot reach keep the background: the same value the coverage pass
+    # would give there (every coverage is exactly 0), so this select changes no pixel. Its
+    # condition is constant along a row, so the compiler may branch on it and skip the
+    # coverage arithmetic of such rows (LLVM sinks part of it into the branch by default,
+    # and unswitches the whole row loop with a higher ``-unswitch-threshold``).
+    top = np.arange(rows, dtype=np.float32)[:, None]
+    need = (top + 1.0 > fr.rows[0]) & (top < fr.rows[1]) if skip_rows else True
+    img = jnp.where(need, samples[0], jnp.broadcast_to(backs[0], (rows, cols)))
+    pix = jnp.asarray(np.arange(rows * cols, dtype=np.uint32).reshape(rows, cols) * np.uint32(GOLDEN))
+    return _noise_and_quantise(img, fr, pix)
 
 
 # ---------------------------------------------------------------- GROUND TRUTH

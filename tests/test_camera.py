@@ -285,3 +285,97 @@ def test_far_flat_card_thinner_than_a_pixel_keeps_its_true_ink(dist):
     ref = camera_ref.render_np(pose, target, CLEAN, 0, FLOOR).astype(np.int32)
     assert np.abs(jx - ref).max() <= 10 and np.abs(jx - ref).sum() <= 400
     assert (jx != frame(pose, target, CLEAN.replace(card_level=CLEAN.floor_level), static=FLOOR)).any()
+
+
+# ---------------------------------------------------------------- speed-up guards (issue 3)
+
+def _reference_module():
+    """benchmarks/render_reference.py: the renderer as it was before the speed-up."""
+    import importlib.util
+    import pathlib
+
+    path = pathlib.Path(__file__).resolve().parents[1] / "benchmarks" / "render_reference.py"
+    spec = importlib.util.spec_from_file_location("render_reference", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _wide_scenes(n, seed):
+    """n (pose, target) pairs from near (0.5 cm) to far (300 cm), any bearing and facing,
+    and batched camera params with pitch, fov, star and card sizes varied."""
+    rng = np.random.default_rng(seed)
+    th = rng.uniform(-math.pi, math.pi, n)
+    dist = np.exp(rng.uniform(math.log(0.5), math.log(300.0), n))
+    bear = rng.uniform(-math.pi, math.pi, n) * np.where(rng.random(n) < 0.6, 0.3, 1.0)
+    face = th + bear + math.pi + rng.uniform(-math.pi, math.pi, n) * np.where(rng.random(n) < 0.5, 0.3, 1.0)
+    poses = np.stack([rng.uniform(-20, 20, n), rng.uniform(-20, 20, n), th], -1).astype(np.float32)
+    targets = np.stack([poses[:, 0] + dist * np.cos(th + bear), poses[:, 1] + dist * np.sin(th + bear),
+                        face], -1).astype(np.float32)
+    outer = rng.uniform(1.0, 3.0, n)
+    tight = np.arange(n) % 3 == 0  # star tips touching the card's edges
+    params = jax.tree.map(lambda x: jnp.full((n,), x, jnp.float32), camera.CameraParams())
+    params = params.replace(
+        pitch_rad=jnp.asarray(rng.uniform(-0.5, 0.6, n), jnp.float32),
+        hfov_rad=jnp.asarray(rng.uniform(0.5, 2.5, n), jnp.float32),
+        star_outer_cm=jnp.asarray(outer, jnp.float32),
+        star_inner_ratio=jnp.asarray(rng.uniform(0.2, 0.7, n), jnp.float32),
+        card_half_width_cm=jnp.asarray(np.where(tight, outer, rng.uniform(3.0, 6.0, n)), jnp.float32),
+        card_half_height_cm=jnp.asarray(np.where(tight, outer, 3.0), jnp.float32),
+        brightness=jnp.asarray(rng.uniform(-0.1, 0.1, n), jnp.float32))
+    return poses, targets, params, jnp.arange(n, dtype=jnp.uint32) * 7919
+
+
+STATICS = [UPRIGHT, FLOOR, GENERAL, FLOOR.replace(star="general"), camera.CameraStatic(supersample=2),
+           camera.CameraStatic(rows=24, cols=32)]
+
+
+@pytest.mark.parametrize("static", STATICS, ids=lambda s: f"{s.mode}-{s.star}-{s.supersample}-{s.rows}")
+def test_matches_the_renderer_before_the_speed_up(static):
+    """Same scene model and noise: the frozen old renderer differs by float rounding only."""
+    ref = _reference_module()
+    poses, targets, params, seeds = _wide_scenes(1500, seed=11)
+    new = jax.jit(jax.vmap(functools.partial(camera.render, static=static)))(poses, targets, params, seeds)
+    old = jax.jit(jax.vmap(functools.partial(ref.render_reference, static=static)))(
+        poses, targets, params, seeds)
+    diff = np.abs(np.asarray(new).astype(int) - np.asarray(old))
+    assert diff.max() <= 1 and diff.mean() < 1e-4, (diff.max(), diff.mean())
+
+
+@pytest.mark.parametrize("static", STATICS, ids=lambda s: f"{s.mode}-{s.star}-{s.supersample}-{s.rows}")
+def test_rows_the_card_cannot_reach_are_exactly_background(static):
+    """The coverage pass skipped on rows outside the card's image changes no pixel."""
+    poses, targets, params, seeds = _wide_scenes(3000, seed=12)
+    skip, full = (jax.jit(jax.vmap(functools.partial(camera._render, static=static, skip_rows=s)))
+                  (poses, targets, params, seeds) for s in (True, False))
+    np.testing.assert_array_equal(np.asarray(skip), np.asarray(full))
+    fr = jax.jit(jax.vmap(lambda p, t, c, s: camera._frame(p, t, c, s, static)))(
+        poses, targets, params, seeds)
+    lo, hi = (np.asarray(x) for x in fr.rows)
+    rows = np.clip(np.minimum(hi, static.rows) - np.maximum(lo, 0), 0, static.rows)
+    assert 0.2 < rows.mean() / static.rows < 0.8  # the scenes exercise both branches
+
+
+def test_uint8_conversion_saturates_and_extreme_levels_clip():
+    """render relies on XLA's float -> uint8 conversion saturating (no explicit clip)."""
+    x = jnp.array([-300.0, -0.5, 0.7, 254.99, 255.5, 256.0, 1e9, jnp.nan, jnp.inf, -jnp.inf])
+    np.testing.assert_array_equal(np.asarray(jax.jit(lambda x: x.astype(jnp.uint8))(x)),
+                                  [0, 0, 0, 254, 255, 255, 255, 0, 255, 0])
+    pose, target = scene(20, 0)
+    noisy = camera.CameraParams(noise_std=0.2)
+    assert np.all(frame(pose, target, noisy.replace(brightness=2.0)) == 255)
+    assert np.all(frame(pose, target, noisy.replace(brightness=-2.0)) == 0)
+    ref = _reference_module()
+    for b in (-0.45, 0.45):
+        p = noisy.replace(brightness=b)
+        old = jax.jit(ref.render_reference, static_argnames="static")(pose, target, p, 3, static=UPRIGHT)
+        old = np.asarray(old)
+        assert np.abs(frame(pose, target, p, seed=3) - old).max() <= 1
+
+
+def test_sincos_accuracy():
+    x = np.concatenate([np.linspace(-30.0, 30.0, 100001), np.random.default_rng(0).uniform(-1e4, 1e4, 20000)])
+    c, s = jax.jit(camera._sincos)(jnp.asarray(x, jnp.float32))
+    x32 = x.astype(np.float32).astype(np.float64)
+    assert np.abs(np.asarray(c) - np.cos(x32)).max() < 2e-7
+    assert np.abs(np.asarray(s) - np.sin(x32)).max() < 2e-7
