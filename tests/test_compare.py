@@ -66,5 +66,6 @@ def test_kind_summary_aggregates_training_seeds():
     assert k["mission_time_s"]["mean"] == pytest.approx(44.0)
     assert k["mission_time_s"]["ci95"][0] < 44.0 < k["mission_time_s"]["ci95"][1]
     assert k["vs_set1_time"]["mean"] == pytest.approx(-45.0)
+    assert 0.0 <= k["success_rate"]["ci95"][0] and k["success_rate"]["ci95"][1] == 1.0   # clipped
     md = markdown(rows, {"episodes": 10, "scenario": "static", "seed": 1000, "command": "c"})
     assert "| nominal | ppo-fd | 3 (0, 1, 2) | 0.993" in md and "-45.0 %" in md
