@@ -18,21 +18,7 @@ from favbot_rl.commands import export as export_cmd
 
 CC = shutil.which("cc") or shutil.which("gcc")
 
-try:
-    from favbot_rl.vision.cnn import LeNet
-except ImportError:   # the package's model not there yet: the same architecture
-    from torch import nn
-    import torch.nn.functional as F
-
-    class LeNet(nn.Module):
-        def __init__(self):
-            super().__init__()
-            self.conv1, self.conv2 = nn.Conv2d(1, 6, 3), nn.Conv2d(6, 4, 3)
-            self.fc1, self.fc2 = nn.Linear(192, 6), nn.Linear(6, 4)
-
-        def forward(self, x):
-            x = F.max_pool2d(self.conv2(F.max_pool2d(F.relu(self.conv1(x)), 2)), 2)
-            return self.fc2(F.relu(self.fc1(torch.flatten(x, 1))))
+from favbot_rl.vision.cnn import LeNet
 
 MAIN_C = r"""
 #include <stdio.h>

@@ -17,18 +17,7 @@ needs_cc = pytest.mark.skipif(CC is None, reason="no C compiler (cc/gcc) on PATH
 FLAGS = ["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-O2"]
 SHIPPED = Path(E.__file__).parent / "data" / "cnn" / "lenet.safetensors"
 
-try:
-    from favbot_rl.vision.cnn import LeNet
-except ImportError:   # the package's model not there yet: the same architecture
-    class LeNet(nn.Module):
-        def __init__(self):
-            super().__init__()
-            self.conv1, self.conv2 = nn.Conv2d(1, 6, 3), nn.Conv2d(6, 4, 3)
-            self.fc1, self.fc2 = nn.Linear(192, 6), nn.Linear(6, 4)
-
-        def forward(self, x):
-            x = F.max_pool2d(self.conv2(F.max_pool2d(F.relu(self.conv1(x)), 2)), 2)
-            return self.fc2(F.relu(self.fc1(torch.flatten(x, 1))))
+from favbot_rl.vision.cnn import LeNet
 
 
 def frames(n, seed):
