@@ -182,6 +182,14 @@ def mean_ci(x) -> dict:
     return {"mean": mean, "ci95": [mean - half, mean + half], "sd": sd, "n": n}
 
 
+def rate_ci(x) -> dict:
+    """``mean_ci`` of rates (e.g. success rates over seeds), its interval clipped to [0, 1]."""
+    stat = mean_ci(x)
+    if stat["ci95"][0] is not None:
+        stat["ci95"] = [max(0.0, stat["ci95"][0]), min(1.0, stat["ci95"][1])]
+    return stat
+
+
 def format_ci(stat: dict, digits: int) -> str:
     """``mean [lo, hi]`` of a ``mean_ci`` / success-rate dict ("n/a" without a mean)."""
     if stat.get("mean") is None:

@@ -19,7 +19,7 @@ def summarize(grid: Grid, out: str | Path) -> dict:
     """Per grid point: mean over seeds of success rate and mission time, Student-t 95 % CI
     across seeds (null CI with fewer than 2 seeds done); for training cells also the
     training wall time and env steps of their runs."""
-    from favbot_rl.evaluate import mean_ci
+    from favbot_rl.evaluate import mean_ci, rate_ci
 
     out = Path(out)
     points: dict[str, dict] = {}
@@ -48,7 +48,7 @@ def summarize(grid: Grid, out: str | Path) -> dict:
     for pid, p in points.items():
         row = {"id": pid, "point": p["point"], "seeds": p["seeds"], "done": p["done"],
                "failed": p["failed"], "missing": p["missing"],
-               "success_rate": mean_ci(p["_sr"]), "mission_time_s": mean_ci(p["_t"]),
+               "success_rate": rate_ci(p["_sr"]), "mission_time_s": mean_ci(p["_t"]),
                "energy_j": mean_ci(p["_e"])}
         if p["_tw"]:
             row["train_wall_s"] = mean_ci(p["_tw"])
@@ -56,7 +56,8 @@ def summarize(grid: Grid, out: str | Path) -> dict:
         rows.append(row)
     return {"name": grid.name, "axes": grid.axes, "base": grid.base, "seeds": list(grid.seeds),
             "ci_method": "mean over seeds of each seed's metric; Student-t 95 % CI across seeds "
-                         "(null with < 2 seeds); mission time over successful episodes",
+                         "(null with < 2 seeds; success rate's clipped to [0, 1]); mission time over "
+                         "successful episodes",
             "rows": rows}
 
 

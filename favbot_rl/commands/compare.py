@@ -101,7 +101,7 @@ def policy_kind(name: str, info: dict) -> str:
 
 def kind_summary(rows: list[dict]) -> list[dict]:
     """Per robot and policy kind with >= 2 training seeds: statistics across the seeds."""
-    from favbot_rl.evaluate import mean_ci
+    from favbot_rl.evaluate import mean_ci, rate_ci
 
     set1 = {r["robot"]: r["metrics"]["mission_time_s"]["mean"] for r in rows if r["controller"] == "set1"}
     groups: dict[tuple, list[dict]] = {}
@@ -116,11 +116,8 @@ def kind_summary(rows: list[dict]) -> list[dict]:
         t = [r["metrics"]["mission_time_s"]["mean"] for r in rs
              if r["metrics"]["mission_time_s"]["mean"] is not None]
         rel = [100 * (x - set1[robot]) / set1[robot] for x in t] if set1.get(robot) else []
-        sr_ci = mean_ci(sr)     # a rate: its t-interval is clipped to [0, 1]
-        if sr_ci["ci95"][0] is not None:
-            sr_ci["ci95"] = [max(0.0, sr_ci["ci95"][0]), min(1.0, sr_ci["ci95"][1])]
         out.append({"robot": robot, "kind": kind, "seeds": [r.get("train_seed") for r in rs],
-                    "policies": [r["label"] for r in rs], "success_rate": sr_ci,
+                    "policies": [r["label"] for r in rs], "success_rate": rate_ci(sr),
                     "success_range": [min(sr), max(sr)], "mission_time_s": mean_ci(t),
                     "time_range": [min(t), max(t)] if t else [None, None],
                     "vs_set1_time": mean_ci(rel)})
