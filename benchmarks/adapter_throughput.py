@@ -60,8 +60,8 @@ def main(argv=None) -> dict:
     import jax
     import numpy as np
 
+    from favbot_rl.envs.adapters.sb3_vec_env import make_sb3_vec_env
     from favbot_rl.envs.registration import register_envs
-    from favbot_rl.envs.sb3_env import make_sb3_vec_env
 
     register_envs()
     n = args.num_envs

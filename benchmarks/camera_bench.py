@@ -86,7 +86,7 @@ def bench_jax(params, static, batch: int, seconds: float, devices: int, names=("
 
 
 def bench_ref(params, static, frames: int) -> float:
-    from favbot_rl import camera_ref
+    from favbot_rl.camera import twin as camera_ref
 
     poses, targets = scenes(frames)
     t0 = time.perf_counter()
@@ -103,7 +103,7 @@ def main() -> None:
     parser.add_argument("--ref-frames", type=int, default=200)
     parser.add_argument("--config", default="default", help="camera config name or YAML path")
     parser.add_argument("--reference", action="store_true",
-                        help="also time the renderer before the speed-up (benchmarks/render_reference.py)"
+                        help="also time the frozen reference renderer (benchmarks/render_reference.py)"
                              " in interleaved windows and print the speed-up")
     args = parser.parse_args()
     if args.devices > 1:  # must be set before JAX starts

@@ -2,7 +2,7 @@
 
     python benchmarks/closed_loop_bench.py [--episodes 1000] [--actuation set1] [--scenario static]
 
-Times ``favbot_rl.evaluate.evaluate`` (vmapped env, one ``lax.while_loop`` over cycles,
+Times ``favbot_rl.analysis.evaluate.evaluate`` (vmapped env, one ``lax.while_loop`` over cycles,
 camera render + CNN + physics every cycle) after a first, compiling call with the same
 shapes; the timed calls use fresh seeds. Target (issue 4): 1,000 episodes in under 20 s.
 The last line is JSON.
@@ -23,7 +23,7 @@ def main() -> None:
     ap.add_argument("--scenario", default="static")
     ap.add_argument("--repeats", type=int, default=2)
     args = ap.parse_args()
-    from favbot_rl.evaluate import evaluate
+    from favbot_rl.analysis.evaluate import evaluate
 
     load0 = os.getloadavg()[0]
     t0 = time.perf_counter()

@@ -1,6 +1,6 @@
 """Frozen copy of the camera renderer before the issue-3 speed-up (``render_reference``).
 
-The benchmarks (``camera_bench.py --reference``) and ``tests/test_camera.py`` compare the
+The benchmarks (``camera_bench.py --reference``) and ``tests/camera/test_camera.py`` compare the
 current ``favbot_rl.camera.render`` against it: same scene model, same noise; the new one
 differs only by float rounding. Copied from ``favbot_rl/camera.py`` at commit f1faaf2.
 """
@@ -11,9 +11,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from favbot_rl.camera import (EDGE_ON_CM, GOLDEN, HASH_M1, HASH_M2, HIDE, PENTAGRAM_RATIO, TRI_STD,
-                              CameraParams, CameraStatic)
-
+from favbot_rl.camera.geometry import EDGE_ON_CM, GOLDEN, HASH_M1, HASH_M2, HIDE, TRI_STD
+from favbot_rl.camera.params import PENTAGRAM_RATIO, CameraParams, CameraStatic
 
 # ---------------------------------------------------------------- GEOMETRY (per frame)
 

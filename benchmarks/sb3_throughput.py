@@ -3,7 +3,7 @@
     python benchmarks/sb3_throughput.py [--config ppo_sb3] [--num-envs 16 32 64] [--seconds 30]
                                         [--env favbot/FAVbot-v0] [--threads 1]
 
-For each ``--num-envs``: SB3 PPO (CnnPolicy + SmallImageCNN, ``favbot_rl.rl.sb3_train``) on
+For each ``--num-envs``: SB3 PPO (CnnPolicy + SmallImageCNN, ``favbot_rl.agents.sb3_train``) on
 ``VecMonitor(FavbotSB3VecEnv)``; one update to compile the env kernels (reported apart),
 one timed update to size the run, then ``model.learn`` for about ``--seconds`` (whole
 updates: rollout + GAE + n_epochs x minibatches) timed as env steps / wall seconds. The
@@ -20,7 +20,7 @@ import time
 
 
 def bench(cfg, seconds: float) -> dict:
-    from favbot_rl.rl import sb3_train
+    from favbot_rl.agents import sb3_train
 
     venv = sb3_train.make_venv(cfg)
     model = sb3_train.make_model(cfg, venv)
@@ -67,7 +67,7 @@ def main(argv=None) -> dict:
 
     import torch
 
-    from favbot_rl.rl.sb3_train import load_sb3_config
+    from favbot_rl.agents.sb3_train import load_sb3_config
 
     torch.set_num_threads(args.threads)
     base = load_sb3_config(args.config, **({"env_id": args.env} if args.env else {}))

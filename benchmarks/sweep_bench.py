@@ -10,9 +10,8 @@ import time
 
 import jax
 import jax.numpy as jnp
-import numpy as np
 
-from favbot_rl.characterise import SweepSettings, make_sweep_fn
+from favbot_rl.analysis.characterise import SweepSettings, make_sweep_fn
 from favbot_rl.physics import model, model_np
 from favbot_rl.physics.params import load_robot
 
@@ -34,7 +33,7 @@ def main(trials: int = 16) -> dict:
 
     # batched twist: 100 frequencies x 256 perturbed robots, JAX vs the numpy twin
     from favbot_rl.physics import dynamics
-    robots = jax.vmap(lambda k: dynamics.perturb(k, params, cfg.noise))(jax.random.split(jax.random.PRNGKey(0), 256))
+    robots = jax.vmap(lambda k: dynamics.perturb(k, params))(jax.random.split(jax.random.PRNGKey(0), 256))
     freqs = jnp.arange(1, 101, dtype=jnp.float32)
     batched = jax.jit(jax.vmap(lambda p: jax.vmap(lambda f: model.twist(f, p))(freqs)))
     jax.block_until_ready(batched(robots))

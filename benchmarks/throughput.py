@@ -38,7 +38,8 @@ def make_rollout(env_cfg, n: int, steps: int, devices: int, check_finite: bool =
     """
     import jax
     import jax.numpy as jnp
-    from jax.sharding import Mesh, PartitionSpec as P
+    from jax.sharding import Mesh
+    from jax.sharding import PartitionSpec as P
 
     from favbot_rl.envs.core import FavbotEnv
     from favbot_rl.envs.wrappers import AutoReset
@@ -113,7 +114,7 @@ def reference_rate(seconds: float = 3.0) -> float:
     """The numpy/opencv twin as one env in a Python loop: physics + camera per step."""
     import numpy as np
 
-    from favbot_rl import camera_ref
+    from favbot_rl.camera import twin as camera_ref
     from favbot_rl.envs.core import FavbotEnv
     from favbot_rl.physics import model_np
 

@@ -43,11 +43,11 @@ def main(argv=None) -> dict:
     ap.add_argument("--out", type=Path, default=None, help="run directory (default: a temp dir)")
     args = ap.parse_args(argv)
 
+    from favbot_rl.agents import ppo
+    from favbot_rl.agents.config import load_ppo_config, resolve_env_config
+    from favbot_rl.analysis.evaluate import evaluate
+    from favbot_rl.control.learned import load_policy, policy_controller
     from favbot_rl.envs.config import EnvConfig
-    from favbot_rl.evaluate import evaluate
-    from favbot_rl.policies import load_policy, policy_controller
-    from favbot_rl.rl import ppo
-    from favbot_rl.rl.config import load_ppo_config, resolve_env_config
 
     base = load_ppo_config(args.config)
     # the recipe unchanged (its total steps set the lr schedule); training stops early instead

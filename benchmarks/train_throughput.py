@@ -30,8 +30,8 @@ def main(argv=None) -> dict:
     import jax
     import jax.numpy as jnp
 
-    from favbot_rl.rl import losses, ppo
-    from favbot_rl.rl.config import load_ppo_config, resolve_env_config
+    from favbot_rl.agents import losses, ppo
+    from favbot_rl.agents.config import load_ppo_config, resolve_env_config
 
     over = {"updates_per_chunk": args.updates_per_chunk}
     for k in ("num_envs", "epochs", "minibatches"):

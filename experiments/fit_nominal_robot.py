@@ -12,7 +12,8 @@ import argparse
 import json
 from pathlib import Path
 
-from favbot_rl import calibrate, config
+from favbot_rl import config
+from favbot_rl.analysis import calibrate
 from favbot_rl.io import atomic_write_json
 from favbot_rl.physics.params import NoiseConfig, load_robot
 

@@ -25,11 +25,12 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from favbot_rl import episode_plots
 from favbot_rl.actuation import Mode, load_table
+from favbot_rl.analysis.evaluate import episode_stats, evaluate
+from favbot_rl.analysis.plots import episode as episode_plots
+from favbot_rl.analysis.stats import mean_ci
 from favbot_rl.envs.config import EnvConfig
 from favbot_rl.envs.core import FavbotEnv
-from favbot_rl.evaluate import episode_stats, evaluate, mean_ci
 from favbot_rl.io import atomic_write_json, atomic_write_text
 from favbot_rl.physics import dynamics
 

@@ -1,4 +1,5 @@
-"""Actuation tables: the (frequency, duration) registered for each motion mode.
+"""The command vocabulary: frequencies, durations, motion modes, actuation tables, and the
+env actions that encode them.
 
 The fixed-table controller of the paper (Sec. V, Table II) maps the CNN's class to a
 motion mode and drives the piezo at that mode's registered frequency for that mode's
@@ -9,6 +10,12 @@ Firmware units (paper Sec. V): a frequency is an integer in kHz, 1..100; a durat
 sent as one integer ``n`` meaning ``n x 100 ms``. The paper gives no upper bound for
 ``n``; we bound it to ``1..DURATION_MAX_UNITS = 255`` (one byte, 25.5 s), which covers
 Table II (at most 5 s) with a wide margin. ``n = 0`` would be a mode that never moves.
+
+Env actions (``ACTION_NVEC``): a frequency index k in 0..99 is (k + 1) kHz; a duration
+index j in 0..49 is (j + 1) x 100 ms (the duration action reaches ``DURATION_ACTION_MAX_S``
+= 5 s, below the firmware's 25.5 s); ``duration_flat`` is a = k * 50 + j; ``modes`` is
+i -> the table's setting of ``Mode(i)``. ``decode_action`` (JAX) and ``encode_setting``
+(host) are the only places that map between actions and (frequency, duration).
 
 Usage::
 
@@ -29,6 +36,7 @@ import numbers
 from pathlib import Path
 from typing import Any, Mapping
 
+import jax.numpy as jnp
 import numpy as np
 import yaml
 
@@ -36,8 +44,17 @@ from favbot_rl.config import ConfigError, from_dict, resolve_path, to_dict
 
 FREQ_MIN_KHZ = 1            #: lowest commandable frequency (kHz)
 FREQ_MAX_KHZ = 100          #: highest commandable frequency (kHz)
+N_FREQ = FREQ_MAX_KHZ - FREQ_MIN_KHZ + 1   #: frequency actions: k -> (k + 1) kHz
+#: the commandable frequencies, kHz (the characterisation sweep's grid)
+COMMANDED_KHZ = np.arange(FREQ_MIN_KHZ, FREQ_MAX_KHZ + 1)
 DURATION_UNIT_S = 0.1       #: firmware duration unit (100 ms)
 DURATION_MAX_UNITS = 255    #: our bound on the duration integer n (one byte: 25.5 s)
+N_DURATION = 50             #: duration actions: j -> (j + 1) x 100 ms
+DURATION_ACTION_MAX_S = N_DURATION * DURATION_UNIT_S   #: the longest duration action (5 s)
+N_MODES = 4                 #: modes actions: i -> Mode(i)
+#: choices per action component of each env action mode
+ACTION_NVEC = {"frequency": (N_FREQ,), "duration": (N_FREQ, N_DURATION),
+               "duration_flat": (N_FREQ * N_DURATION,), "modes": (N_MODES,)}
 CONFIG_GROUP = "actuation"  #: tables live under configs/actuation/<name>.yaml
 
 
@@ -98,6 +115,70 @@ def duration_to_units(duration_s: Any, what: str = "duration") -> int:
     return n
 
 
+def check_action_duration(duration_s: Any, what: str = "duration") -> float:
+    """``duration_s`` as a duration the env's actions can drive: a multiple of 100 ms in
+    0.1..5 s (``DURATION_ACTION_MAX_S``; the firmware's own limit is 25.5 s), else
+    ``ConfigError`` naming it and the range."""
+    n = duration_to_units(duration_s, what)
+    if n > N_DURATION:
+        raise ConfigError(f"{what} {duration_s!r} s is longer than the env's duration actions "
+                          f"reach; valid: multiples of {DURATION_UNIT_S} s from {DURATION_UNIT_S} to "
+                          f"{DURATION_ACTION_MAX_S:.1f} s (the firmware allows up to "
+                          f"{DURATION_MAX_UNITS * DURATION_UNIT_S:.1f} s)")
+    return n * DURATION_UNIT_S
+
+
+def encode_setting(freq_khz, duration_s) -> np.ndarray:
+    """int32 (..., 2): the ``duration``-mode env action ``(k, j)`` of settings
+    (``freq_khz`` integer kHz, ``duration_s`` multiples of 100 ms in the action range);
+    ``ValueError`` naming what is out of range."""
+    freq = np.asarray(freq_khz)
+    dur = np.asarray(duration_s, np.float64)
+    j = np.rint(dur / DURATION_UNIT_S).astype(np.int32) - 1
+    if np.any(j >= N_DURATION) or np.any(j < 0):
+        bad = sorted({float(d) for d in np.atleast_1d(dur[(j >= N_DURATION) | (j < 0)])})
+        raise ConfigError(f"durations {bad} s are outside the env's duration action range "
+                          f"{DURATION_UNIT_S}..{DURATION_ACTION_MAX_S:.1f} s")
+    k = freq.astype(np.int32) - FREQ_MIN_KHZ
+    if np.any(k < 0) or np.any(k >= N_FREQ):
+        raise ConfigError(f"frequencies {np.atleast_1d(freq).tolist()} kHz outside "
+                          f"{FREQ_MIN_KHZ}..{FREQ_MAX_KHZ}")
+    return np.stack([k, j], axis=-1).astype(np.int32)
+
+
+def decode_action(action_mode: str, action, fixed_duration_s, modes_freq_khz, modes_duration_s):
+    """``(freq_khz float32, duration_s float32, invalid bool)`` of one env action (JAX).
+
+    ``action_mode`` is static (a key of ``ACTION_NVEC``); ``fixed_duration_s`` is the
+    frequency-only action's duration; ``modes_*`` (4,) the settings of the ``modes`` action
+    in ``Mode`` order. Out-of-range indices are clipped and flagged ``invalid``.
+    """
+    a = jnp.asarray(action, jnp.int32)
+    if action_mode == "modes":
+        a = a.reshape(())
+        i = jnp.clip(a, 0, N_MODES - 1)
+        return (jnp.asarray(modes_freq_khz)[i], jnp.asarray(modes_duration_s)[i],
+                (a < 0) | (a >= N_MODES))
+    if action_mode == "frequency":
+        k, j, invalid = a.reshape(()), None, (a < 0) | (a >= N_FREQ)
+    elif action_mode == "duration":
+        k, j = a[0], a[1]
+        invalid = (k < 0) | (k >= N_FREQ) | (j < 0) | (j >= N_DURATION)
+    elif action_mode == "duration_flat":
+        a = a.reshape(())
+        invalid = (a < 0) | (a >= N_FREQ * N_DURATION)
+        a = jnp.clip(a, 0, N_FREQ * N_DURATION - 1)
+        k, j = a // N_DURATION, a % N_DURATION
+    else:
+        raise ConfigError(f"action_mode {action_mode!r} is not one of {list(ACTION_NVEC)}")
+    freq = (jnp.clip(k, 0, N_FREQ - 1) + FREQ_MIN_KHZ).astype(jnp.float32)
+    if j is None:
+        dur = jnp.asarray(fixed_duration_s, jnp.float32)
+    else:
+        dur = (jnp.clip(j, 0, N_DURATION - 1) + 1).astype(jnp.float32) * DURATION_UNIT_S
+    return freq, dur, jnp.any(invalid)
+
+
 @dataclasses.dataclass(frozen=True)
 class ModeSetting:
     """What one mode drives: the square-wave frequency and one actuation cycle's length."""
@@ -153,6 +234,18 @@ class ActuationTable:
         settings = [self.for_class(c) for c in range(len(CLASS_TO_MODE))]
         return (np.array([s.freq_khz for s in settings], np.int32),
                 np.array([s.duration_s for s in settings], np.float32))
+
+    def mode_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(freq_khz float32[4], duration_s float32[4])`` indexed by ``Mode`` (STRAIGHT,
+        LEFT, RIGHT, SEARCH): the settings of the ``modes`` action."""
+        settings = [self[m] for m in Mode]
+        return (np.array([s.freq_khz for s in settings], np.float32),
+                np.array([s.duration_s for s in settings], np.float32))
+
+    def class_actions(self) -> np.ndarray:
+        """int32 (4, 2): the ``duration``-mode env action ``(k, j)`` of each CNN class."""
+        freq, dur = self.as_arrays()
+        return encode_setting(freq, dur)
 
     def scaled(self, factor: float) -> "ActuationTable":
         """Same frequencies, durations x ``factor``, rounded to 100 ms (half up, min 100 ms)."""

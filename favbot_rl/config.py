@@ -16,10 +16,15 @@ from typing import Any, Literal, Mapping, TypeVar, get_args, get_origin, get_typ
 
 import yaml
 
+from favbot_rl.io import atomic_write_text
+
 T = TypeVar("T")
 
-#: Root of the repository's ``configs/`` folder (named configs are resolved here).
-CONFIG_ROOT = Path(__file__).resolve().parent.parent / "configs"
+#: The installed package: its ``data/`` (shipped CNN weights, policies, sweep targets) and
+#: ``configs/`` (named configs; the repository's top-level ``configs`` is a link to it).
+PACKAGE_ROOT = Path(__file__).resolve().parent
+DATA_ROOT = PACKAGE_ROOT / "data"
+CONFIG_ROOT = PACKAGE_ROOT / "configs"
 
 
 class ConfigError(ValueError):
@@ -117,6 +122,36 @@ def to_dict(cfg: Any) -> Any:
     return cfg
 
 
+def set_dotted(d: dict, dotted: str, value) -> None:
+    """``d[a][b][c] = value`` for ``dotted = "a.b.c"``, creating the mappings on the way."""
+    parts = dotted.split(".")
+    for p in parts[:-1]:
+        nxt = d.setdefault(p, {})
+        if not isinstance(nxt, dict):
+            raise ConfigError(f"key {dotted!r}: {p!r} is not a mapping")
+        d = nxt
+    d[parts[-1]] = value
+
+
+def deep_merge(a: Mapping, b: Mapping) -> dict:
+    """``a`` updated by ``b``, mappings merged key by key (config objects in ``b`` as dicts)."""
+    out = dict(a)
+    for k, v in b.items():
+        v = to_dict(v)
+        out[k] = deep_merge(out[k], v) if isinstance(v, Mapping) and isinstance(out.get(k), Mapping) \
+            else v
+    return out
+
+
+def merged(cfg: T, overrides: Mapping[str, Any], *, _where: str = "") -> T:
+    """``cfg`` (a config dataclass) with nested ``overrides`` applied, strictly checked."""
+    if not isinstance(overrides, Mapping):
+        raise ConfigError(f"{_where or type(cfg).__name__}: expected a mapping, got {overrides!r}")
+    if not overrides:
+        return cfg
+    return from_dict(type(cfg), deep_merge(to_dict(cfg), overrides), _where=_where)
+
+
 def resolve_path(name_or_path: str | Path, group: str) -> Path:
     """A config file by path, or by name under ``configs/<group>/<name>.yaml``."""
     path = Path(name_or_path)
@@ -143,6 +178,4 @@ def load(cls: type[T], name_or_path: str | Path, group: str) -> T:
 
 def save(cfg: Any, path: str | Path) -> None:
     """Write ``cfg`` as YAML atomically (temp file + rename)."""
-    from favbot_rl.io import atomic_write_text
-
     atomic_write_text(path, yaml.safe_dump(to_dict(cfg), sort_keys=False))

@@ -1,8 +1,19 @@
-"""Shared test setup."""
+"""Shared test setup: a persistent XLA compilation cache, SB3 logs kept in pytest's tmp."""
 
 import os
+from pathlib import Path
 
+import jax
 import pytest
+
+#: compiled XLA programs persist here between runs (a second run of the suite skips most
+#: compiles); subprocesses the tests start find it through the environment
+JAX_CACHE = Path(__file__).resolve().parents[1] / ".cache" / "jax"
+os.environ.setdefault("JAX_COMPILATION_CACHE_DIR", str(JAX_CACHE))
+os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "1")
+jax.config.update("jax_compilation_cache_dir", os.environ["JAX_COMPILATION_CACHE_DIR"])
+jax.config.update("jax_persistent_cache_min_compile_time_secs",
+                  float(os.environ["JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS"]))
 
 
 @pytest.fixture(autouse=True, scope="session")

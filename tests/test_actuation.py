@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 from favbot_rl import actuation
-from favbot_rl.actuation import (CLASS_TO_MODE, MODE_TO_CLASS, ActuationTable, Mode,
-                                 ModeSetting, load_table)
+from favbot_rl.actuation import CLASS_TO_MODE, MODE_TO_CLASS, ActuationTable, Mode, ModeSetting, load_table
 from favbot_rl.config import ConfigError
 
 TABLE_II = {  # mode: (set1 kHz, set1 s, set2 kHz, set2 s), paper Table II

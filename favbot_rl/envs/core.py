@@ -1,24 +1,28 @@
 """The FAVbot environment as a brax ``Env``: one step is one control cycle of the robot.
 
-Glue only: the physics is ``favbot_rl.physics``, the observation ``favbot_rl.camera``, the
-world ``favbot_rl.envs.scenario``.
+Glue only: the physics is ``favbot_rl.physics`` (energy: ``physics.energy``), the
+observation ``favbot_rl.camera`` (and ``vision.cnn_jax`` for class probabilities), the world
+``favbot_rl.envs.scenario``, the numbers ``favbot_rl.envs.params``.
 """
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import jax
 import jax.numpy as jnp
 import numpy as np
-from brax.envs.base import Env, State
 from flax import struct
 
 from favbot_rl import camera
-from favbot_rl.config import load
-from favbot_rl.envs.config import (ACTION_NVEC, DURATION_UNIT_S, N_DURATION, N_FREQ, N_MODES,
-                                   OBS_VECTOR_SIZE, EnvConfig, piezo_power_w)
+from favbot_rl.actuation import ACTION_NVEC, decode_action
+from favbot_rl.envs.brax_base import Env, State
+from favbot_rl.envs.config import OBS_VECTOR_SIZE, EnvConfig
+from favbot_rl.envs.params import EnvParams, EnvStatic
 from favbot_rl.envs.scenario import Generator, make_generator
-from favbot_rl.physics import dynamics, fastrng, model
+from favbot_rl.physics import dynamics, energy, fastrng, model
 from favbot_rl.physics.params import RobotParams, load_robot
+from favbot_rl.vision import cnn_jax
 
 
 @struct.dataclass
@@ -36,6 +40,17 @@ class Sim:
     steps: jnp.ndarray          # () int32 control cycles so far
     seed: jnp.ndarray           # () uint32 per-episode seed of the sensor noise
     key: jax.Array              # PRNG key of the episode
+    params: EnvParams           # the env's numbers (kept across this env's episodes)
+
+
+class Transition(NamedTuple):
+    """One control cycle's outcome (``FavbotEnv.transition``)."""
+    sim: Sim                    # the state after it
+    metrics: dict               # float32 scalars (``FavbotEnv`` metrics)
+    reward: jnp.ndarray         # () float32
+    terminated: jnp.ndarray     # () bool: the star reached
+    truncated: jnp.ndarray      # () bool: mission time or battery spent (and not reached)
+    reset_key: jax.Array        # a fresh key for whoever resets the episode (``AutoReset``)
 
 
 class FavbotEnv(Env):
@@ -60,27 +75,30 @@ class FavbotEnv(Env):
     plus ``reward_success`` on arrival; terms in ``metrics["reward/<term>"]``.
     Termination: robot centre within ``success_radius_cm`` of the (last) star placement.
     Truncation (``info["truncation"]``): ``max_time_s`` of mission time or an empty battery.
+    Numbers: ``reset(rng, params)`` takes an ``EnvParams`` (default ``default_params``, from
+    the config) and the state carries it; shapes are ``static`` (``EnvStatic``).
 
     >>> env = FavbotEnv()
     >>> state = jax.jit(env.reset)(jax.random.PRNGKey(0))
     >>> state = jax.jit(env.step)(state, jnp.int32(4))   # 5 kHz for 1 s, then look
     >>> state.obs.shape, state.obs.dtype, float(state.metrics["time_s"]) > 4.5
     ((30, 40), dtype('uint8'), True)
+    >>> slow = env.default_params.replace(vision_s=jnp.float32(10.0))   # traced: no recompile
+    >>> float(jax.jit(env.step)(jax.jit(env.reset)(jax.random.PRNGKey(0), slow), 4).metrics["time_s"]) > 10
+    True
     """
 
     def __init__(self, cfg: EnvConfig = EnvConfig(), generator: Generator | None = None):
         self.cfg = cfg
         self.robot_cfg = load_robot(cfg.robot)
-        self.cam_cfg = load(camera.CameraConfig, cfg.camera, "camera")
-        self.cam_params, self.cam_static = self.cam_cfg.params(), self.cam_cfg.static()
-        self.nominal = self.robot_cfg.params()
-        self.generator = generator or make_generator(cfg.scenario, self.nominal, self.robot_cfg.noise)
-        # numpy constants closed over by the jitted step (static per env config)
-        self.modes_freq, self.modes_dur = cfg.modes_arrays() if cfg.action_mode == "modes" else (None, None)
+        self.cam_cfg = camera.load_camera(cfg.camera)
+        self.static = EnvStatic.from_config(cfg, self.robot_cfg, self.cam_cfg)
+        self.cam_static = self.static.camera
+        self.default_params = EnvParams.from_config(cfg, self.robot_cfg, self.cam_cfg)
+        self.nominal = self.default_params.robot
+        self.generator = generator or make_generator(self.static.moves)
         self.cnn_params = None
         if cfg.observation == "class":
-            from favbot_rl.vision import cnn_jax
-
             if (self.cam_static.rows, self.cam_static.cols) != (cnn_jax.HEIGHT, cnn_jax.WIDTH):
                 raise ValueError(f"observation 'class': the CNN takes {cnn_jax.HEIGHT}x{cnn_jax.WIDTH} "
                                  f"frames, the camera gives {self.cam_static.rows}x{self.cam_static.cols}")
@@ -90,17 +108,17 @@ class FavbotEnv(Env):
     @property
     def observation_size(self) -> tuple[int, ...]:
         """Shape of one observation: ``(rows, cols)`` for pixels, ``(4,)`` for vectors."""
-        if self.cfg.observation == "pixels":
+        if self.static.observation == "pixels":
             return (self.cam_static.rows, self.cam_static.cols)
-        return (OBS_VECTOR_SIZE[self.cfg.observation],)
+        return (OBS_VECTOR_SIZE[self.static.observation],)
 
     @property
     def observation_dtype(self):
-        return np.dtype(np.uint8) if self.cfg.observation == "pixels" else np.dtype(np.float32)
+        return np.dtype(np.uint8) if self.static.observation == "pixels" else np.dtype(np.float32)
 
     @property
     def action_size(self) -> int:
-        return 2 if self.cfg.action_mode == "duration" else 1
+        return 2 if self.static.action_mode == "duration" else 1
 
     @property
     def backend(self) -> str:
@@ -109,46 +127,28 @@ class FavbotEnv(Env):
     @property
     def action_nvec(self) -> tuple[int, ...]:
         """Number of choices per action component."""
-        return ACTION_NVEC[self.cfg.action_mode]
+        return ACTION_NVEC[self.static.action_mode]
 
-    def decode_action(self, action):
+    def decode_action(self, action, params: EnvParams | None = None):
         """(freq_khz, duration_s, invalid) from an action of ``action_mode``."""
-        a = jnp.asarray(action, jnp.int32)
-        if self.cfg.action_mode == "modes":
-            a = a.reshape(())
-            i = jnp.clip(a, 0, N_MODES - 1)
-            return (jnp.asarray(self.modes_freq)[i], jnp.asarray(self.modes_dur)[i],
-                    (a < 0) | (a >= N_MODES))
-        if self.cfg.action_mode == "frequency":
-            k, j, invalid = a.reshape(()), None, (a < 0) | (a >= N_FREQ)
-        elif self.cfg.action_mode == "duration":
-            k, j = a[0], a[1]
-            invalid = (k < 0) | (k >= N_FREQ) | (j < 0) | (j >= N_DURATION)
-        else:
-            a = a.reshape(())
-            invalid = (a < 0) | (a >= N_FREQ * N_DURATION)
-            a = jnp.clip(a, 0, N_FREQ * N_DURATION - 1)
-            k, j = a // N_DURATION, a % N_DURATION
-        freq = (jnp.clip(k, 0, N_FREQ - 1) + 1).astype(jnp.float32)
-        if j is None:
-            dur = jnp.float32(self.cfg.duration_s)
-        else:
-            dur = (jnp.clip(j, 0, N_DURATION - 1) + 1).astype(jnp.float32) * DURATION_UNIT_S
-        return freq, dur, jnp.any(invalid)
+        params = self.default_params if params is None else params
+        return decode_action(self.static.action_mode, action, params.duration_s, params.modes_freq_khz,
+                             params.modes_duration_s)
 
     # ----------------------------------------------------------------- dynamics
-    def reset_sim(self, rng: jax.Array) -> Sim:
+    def reset_sim(self, rng: jax.Array, params: EnvParams | None = None) -> Sim:
+        params = self.default_params if params is None else params
         k_sc, k_noise, k_seed, k_ep = jax.random.split(rng, 4)
-        sc = self.generator(k_sc)
+        sc = self.generator(k_sc, params)
         z = jax.random.normal(k_noise, (9,))
         jb, jc = 2.0 * jax.scipy.special.ndtr(z[7:]) - 1.0   # uniform in [-1, 1]
-        s = self.cfg.scenario
-        cam = self.cam_params.replace(brightness=self.cam_params.brightness + s.brightness_jitter * jb,
-                                      contrast=self.cam_params.contrast * (1.0 + s.contrast_jitter * jc))
+        s, c = params.scenario, params.camera
+        cam = c.replace(brightness=c.brightness + s.brightness_jitter * jb,
+                        contrast=c.contrast * (1.0 + s.contrast_jitter * jc))
         return Sim(pose=sc.pose, noise=dynamics.init_noise_from(z[:7], sc.robot), robot=sc.robot,
                    derived=model.derive(sc.robot), cam=cam, targets=sc.targets, move_times=sc.move_times,
                    time=jnp.float32(0.0), energy=jnp.float32(0.0), steps=jnp.int32(0),
-                   seed=jax.random.bits(k_seed, (), jnp.uint32), key=k_ep)
+                   seed=jax.random.bits(k_seed, (), jnp.uint32), key=k_ep, params=params)
 
     def target(self, sim: Sim) -> jnp.ndarray:
         idx = jnp.sum(sim.time >= sim.move_times) - 1
@@ -170,19 +170,18 @@ class FavbotEnv(Env):
 
     def observe(self, sim: Sim) -> jnp.ndarray:
         """The observation of ``cfg.observation`` (the branch is static, in Python)."""
-        if self.cfg.observation == "pixels":
+        if self.static.observation == "pixels":
             return self.frame(sim)
-        if self.cfg.observation == "bearing":
+        if self.static.observation == "bearing":
             return self.bearing_obs(sim)
-        from favbot_rl.vision import cnn_jax
 
         return cnn_jax.probabilities(self.cnn_params, self.frame(sim))
 
-    def _metrics(self, sim: Sim, **extra) -> dict:
+    def metrics_of(self, sim: Sim, **extra) -> dict:
         tgt = self.target(sim)
         dist = jnp.linalg.norm(sim.pose[:2] - tgt[:2])
         base = {"distance_cm": dist, "bearing_rad": camera.bearing(sim.pose, tgt), "time_s": sim.time,
-                "energy_j": sim.energy, "success": (dist < self.cfg.success_radius_cm) &
+                "energy_j": sim.energy, "success": (dist < sim.params.success_radius_cm) &
                 (sim.time >= sim.move_times[-1]), "freq_khz": jnp.float32(0.0),
                 "duration_s": jnp.float32(0.0), "invalid_action": jnp.bool_(False),
                 "reward/progress": jnp.float32(0.0), "reward/time": jnp.float32(0.0),
@@ -190,15 +189,11 @@ class FavbotEnv(Env):
         base.update(extra)
         return {k: jnp.asarray(v, jnp.float32) for k, v in base.items()}
 
-    def transition(self, sim: Sim, action):
-        """Physics of one control cycle.
-
-        Returns the new sim, metrics, reward, flags ``[terminated, truncated]`` and a fresh
-        key for whoever resets the episode (``AutoReset``).
-        """
-        cfg = self.cfg
-        freq, dur, invalid = self.decode_action(action)
-        n = cfg.n_substeps
+    def transition(self, sim: Sim, action) -> Transition:
+        """Physics of one control cycle: actuate, then the vision pipeline runs."""
+        prm = sim.params
+        freq, dur, invalid = self.decode_action(action, prm)
+        n = self.static.n_substeps
         # per-step noise from a counter hash of (episode seed, step): the PRNG is the bound
         # on CPU, so no key is split in the hot path; the key only seeds the next episode
         z = fastrng.normals(sim.seed, sim.steps, n * dynamics.N_NORMALS + 8)
@@ -208,36 +203,34 @@ class FavbotEnv(Env):
         key, k_next = jax.random.split(sim.key)
         pose, ns, _ = dynamics.actuate_from_draws(sim.pose, sim.noise, freq, dur, sim.robot,
                                                   normals, uniforms, sim.derived)
-        vision = jnp.maximum(0.0, cfg.vision_s + cfg.vision_std_s * z_vis)
+        vision = jnp.maximum(0.0, prm.vision_s + prm.vision_std_s * z_vis)
         ns = dynamics.advance_noise(ns, z_idle, vision, sim.robot)
-        power = cfg.mcu_w + cfg.driver_w + cfg.boost_w
-        energy = (sim.energy + power * (dur + vision) + cfg.camera_w * vision
-                  + piezo_power_w(freq, cfg, sim.robot.rolloff_khz) * dur)
-        new = sim.replace(pose=pose, noise=ns, time=sim.time + dur + vision, energy=energy,
+        used = energy.add_cycle_energy(sim.energy, freq, dur, vision, sim.robot)
+        new = sim.replace(pose=pose, noise=ns, time=sim.time + dur + vision, energy=used,
                           steps=sim.steps + 1, key=key)
         tgt = self.target(new)  # progress is measured to the star as it stands now
         before = jnp.linalg.norm(sim.pose[:2] - tgt[:2])
         after = jnp.linalg.norm(pose[:2] - tgt[:2])
-        success = (after < cfg.success_radius_cm) & (new.time >= new.move_times[-1])
-        r_prog = cfg.reward_progress * (before - after)
-        r_time = -cfg.reward_time * (dur + vision)
-        r_succ = cfg.reward_success * success
-        truncated = ((new.time >= cfg.max_time_s) | (energy >= cfg.battery_j)) & ~success
-        metrics = self._metrics(new, freq_khz=freq, duration_s=dur, invalid_action=invalid,
+        success = (after < prm.success_radius_cm) & (new.time >= new.move_times[-1])
+        r_prog = prm.reward_progress * (before - after)
+        r_time = -prm.reward_time * (dur + vision)
+        r_succ = prm.reward_success * success
+        truncated = ((new.time >= prm.max_time_s) | (used >= sim.robot.power.battery_j)) & ~success
+        metrics = self.metrics_of(new, freq_khz=freq, duration_s=dur, invalid_action=invalid,
                                 **{"reward/progress": r_prog, "reward/time": r_time,
                                    "reward/success": r_succ})
-        return new, metrics, r_prog + r_time + r_succ, jnp.stack([success, truncated]), k_next
+        return Transition(new, metrics, r_prog + r_time + r_succ, success, truncated, k_next)
 
     # ----------------------------------------------------------------- brax API
-    def reset(self, rng: jax.Array) -> State:
-        sim = self.reset_sim(rng)
+    def reset(self, rng: jax.Array, params: EnvParams | None = None) -> State:
+        sim = self.reset_sim(rng, params)
         return State(pipeline_state=sim, obs=self.observe(sim), reward=jnp.float32(0.0),
-                     done=jnp.float32(0.0), metrics=self._metrics(sim),
+                     done=jnp.float32(0.0), metrics=self.metrics_of(sim),
                      info={"truncation": jnp.float32(0.0)})
 
     def step(self, state: State, action) -> State:
-        sim, metrics, reward, flags, _ = self.transition(state.pipeline_state, action)
-        done = flags[0] | flags[1]
-        return state.replace(pipeline_state=sim, obs=self.observe(sim), reward=reward.astype(jnp.float32),
-                             done=done.astype(jnp.float32), metrics=metrics,
-                             info={**state.info, "truncation": flags[1].astype(jnp.float32)})
+        tr = self.transition(state.pipeline_state, action)
+        done = tr.terminated | tr.truncated
+        return state.replace(pipeline_state=tr.sim, obs=self.observe(tr.sim),
+                             reward=tr.reward.astype(jnp.float32), done=done.astype(jnp.float32),
+                             metrics=tr.metrics, info={**state.info, "truncation": tr.truncated.astype(jnp.float32)})

@@ -8,7 +8,7 @@
 | ``favbot/FAVbotModes-v0``     | ``modes``                     | ``Discrete(4)`` (table modes) |
 
 ``gymnasium.make(id, render_mode=None | "rgb_array", **overrides)`` builds
-``favbot_rl.envs.gym_env.FavbotGymEnv``; ``gymnasium.make_vec(id, num_envs=n,
+``favbot_rl.envs.adapters.gymnasium_env.FavbotGymEnv``; ``gymnasium.make_vec(id, num_envs=n,
 vectorization_mode="vector_entry_point", **overrides)`` the JAX-batched
 ``FavbotVectorEnv``. ``overrides`` are ``EnvConfig`` fields (``max_time_s=60.0``,
 ``scenario={"moves": 2}``, ``observation="bearing"``, ``modes_table="set2"``) or
@@ -28,8 +28,8 @@ ENV_CONFIGS = {
     "favbot/FAVbotDurationFlat-v0": "duration_flat",
     "favbot/FAVbotModes-v0": "modes",
 }
-ENTRY_POINT = "favbot_rl.envs.gym_env:FavbotGymEnv"
-VECTOR_ENTRY_POINT = "favbot_rl.envs.gym_env:FavbotVectorEnv"
+ENTRY_POINT = "favbot_rl.envs.adapters.gymnasium_env:FavbotGymEnv"
+VECTOR_ENTRY_POINT = "favbot_rl.envs.adapters.gymnasium_env:FavbotVectorEnv"
 
 
 def register_envs() -> list[str]:

@@ -1,7 +1,9 @@
 """Scenario generators: where the robot and the star start, how the star moves, which robot.
 
-A generator is any callable ``(key) -> Scenario``; the env takes one by injection, so tests
-and experiments can hand-build theirs (``fixed_scenario``). The default, ``sample_scenario``,
+A generator is any callable ``(key, params: EnvParams) -> Scenario``; the env takes one by
+injection, so tests and experiments can hand-build theirs (``fixed_scenario``). Its numbers
+come from the traced ``params`` (``params.scenario``, the nominal ``params.robot``); only
+the number of re-placements is static. The default, ``sample_scenario``,
 follows the paper's setups: the star at a random distance and bearing (possibly out of the
 60 deg view, as in the first experiment), the card facing the robot, and for the moving
 target (Fig. 10c) ``moves`` re-placements every ``move_every_s`` simulated seconds.
@@ -15,9 +17,9 @@ import jax
 import jax.numpy as jnp
 from flax import struct
 
-from favbot_rl.envs.config import ScenarioConfig
+from favbot_rl.envs.params import EnvParams
 from favbot_rl.physics import dynamics
-from favbot_rl.physics.params import NoiseConfig, RobotParams
+from favbot_rl.physics.params import RobotParams
 
 
 @struct.dataclass
@@ -29,7 +31,7 @@ class Scenario:
     robot: RobotParams         # the episode's (perturbed) robot
 
 
-Generator = Callable[[jax.Array], Scenario]
+Generator = Callable[[jax.Array, EnvParams], Scenario]
 
 
 def _place(u, origin_xy, heading, dist_range, bearing_range_rad, facing_jitter_rad):
@@ -42,25 +44,24 @@ def _place(u, origin_xy, heading, dist_range, bearing_range_rad, facing_jitter_r
     return jnp.concatenate([xy, facing[None]])
 
 
-def make_generator(cfg: ScenarioConfig, robot: RobotParams, noise: NoiseConfig) -> Generator:
-    """The default generator for ``cfg`` around the nominal ``robot``."""
-    bearing = tuple(float(jnp.deg2rad(b)) for b in cfg.bearing_deg)
-    jitter = float(jnp.deg2rad(cfg.facing_jitter_deg))
+def make_generator(moves: int = 0) -> Generator:
+    """The default generator with ``moves`` re-placements of the star (static)."""
 
-    def sample_scenario(key: jax.Array) -> Scenario:
+    def sample_scenario(key: jax.Array, params: EnvParams) -> Scenario:
+        sp = params.scenario
         k_u, k_robot = jax.random.split(key)
-        u = jax.random.uniform(k_u, (1 + 3 * (cfg.moves + 1),))
+        u = jax.random.uniform(k_u, (1 + 3 * (moves + 1),))
         theta = jnp.pi * (2.0 * u[0] - 1.0)
         pose = jnp.stack([0.0, 0.0, theta]).astype(jnp.float32)
-        targets = [_place(u[1:4], pose[:2], theta, cfg.distance_cm, bearing, jitter)]
-        for m in range(cfg.moves):  # static count: a Python loop is fine
+        targets = [_place(u[1:4], pose[:2], theta, sp.distance_cm, sp.bearing_rad, sp.facing_jitter_rad)]
+        for m in range(moves):  # static count: a Python loop is fine
             prev = targets[-1]
             # re-placed around the old star, in any direction (the robot must search again),
             # the card facing back towards the old location +- facing_jitter_deg
-            targets.append(_place(u[4 + 3 * m:7 + 3 * m], prev[:2], 0.0, cfg.move_distance_cm,
-                                  (-jnp.pi, jnp.pi), jitter))
-        times = cfg.move_every_s * jnp.arange(cfg.moves + 1, dtype=jnp.float32)
-        bot = dynamics.perturb(k_robot, robot, noise, cfg.robot_randomization)
+            targets.append(_place(u[4 + 3 * m:7 + 3 * m], prev[:2], 0.0, sp.move_distance_cm,
+                                  (-jnp.pi, jnp.pi), sp.facing_jitter_rad))
+        times = sp.move_every_s * jnp.arange(moves + 1, dtype=jnp.float32)
+        bot = dynamics.perturb(k_robot, params.robot, sp.robot_randomization)
         return Scenario(pose=pose, targets=jnp.stack(targets), move_times=times, robot=bot)
     return sample_scenario
 
@@ -69,4 +70,4 @@ def fixed_scenario(pose, target, robot: RobotParams) -> Generator:
     """A generator that always returns the same hand-built world (tests, demos)."""
     sc = Scenario(pose=jnp.asarray(pose, jnp.float32), targets=jnp.asarray(target, jnp.float32)[None],
                   move_times=jnp.zeros((1,), jnp.float32), robot=robot)
-    return lambda key: sc
+    return lambda key, params: sc

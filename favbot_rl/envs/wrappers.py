@@ -17,16 +17,22 @@ from __future__ import annotations
 
 import jax
 import jax.numpy as jnp
-from brax.envs.base import State, Wrapper
 
+from favbot_rl.envs.brax_base import State, Wrapper
 from favbot_rl.envs.core import FavbotEnv
+from favbot_rl.envs.params import EnvParams
 
 
-def _select(pred, a, b):
-    """Per-env ``where(pred, a, b)`` over two batched pytrees (pred: (n,))."""
+def select_envs(pred, a, b):
+    """Per-env ``where(pred, a, b)`` over two batched pytrees (pred: (n,), the leading axis)."""
     def one(x, y):
         return jnp.where(pred.reshape(pred.shape + (1,) * (x.ndim - 1)), x, y)
     return jax.tree_util.tree_map(one, a, b)
+
+
+def batch_params(params: EnvParams, num_envs: int) -> EnvParams:
+    """``params`` repeated along a new leading axis of ``num_envs`` (one per env)."""
+    return jax.tree_util.tree_map(lambda x: jnp.broadcast_to(x, (num_envs,) + jnp.shape(x)), params)
 
 
 def default_reset_caps(num_envs: int) -> tuple[int, ...]:
@@ -52,8 +58,12 @@ class AutoReset(Wrapper):
         self.terminal_obs = terminal_obs
         self.reset_caps = default_reset_caps(num_envs) if reset_caps is None else tuple(reset_caps)
 
-    def reset(self, rng: jax.Array) -> State:
-        state = jax.vmap(self.env.reset)(jax.random.split(rng, self.num_envs))
+    def reset(self, rng: jax.Array, params: EnvParams | None = None) -> State:
+        """Every env's first state. ``params``: a batch of ``EnvParams`` (leading axis
+        ``num_envs``; env i keeps ``params[i]`` across its episodes, see ``batch_params``),
+        default the env's ``default_params`` for every env."""
+        params = batch_params(self.env.default_params, self.num_envs) if params is None else params
+        state = jax.vmap(self.env.reset)(jax.random.split(rng, self.num_envs), params)
         zeros = jnp.zeros((self.num_envs,), jnp.float32)
         info = {**state.info, "episode_return": zeros, "episode_length": zeros,
                 "episode_success": zeros, "return_so_far": zeros, "length_so_far": zeros}
@@ -62,20 +72,23 @@ class AutoReset(Wrapper):
         return state.replace(info=info)
 
     def fresh_sims(self, done, keys, sim):
-        """``sim`` with every done env replaced by ``reset_sim`` of its key (batched)."""
+        """``sim`` with every done env replaced by ``reset_sim`` of its key and its own
+        params (batched)."""
         reset = jax.vmap(self.env.reset_sim)
+        params = sim.params
         n = done.shape[0]
         caps = [c for c in self.reset_caps if 0 < c < n]
 
         def compact(cap):
             def branch(sim):
                 idx = jnp.nonzero(done, size=cap, fill_value=n)[0]  # n: a dropped slot
-                fresh = reset(keys[jnp.minimum(idx, n - 1)])
+                take = jnp.minimum(idx, n - 1)
+                fresh = reset(keys[take], jax.tree_util.tree_map(lambda x: x[take], params))
                 return jax.tree_util.tree_map(lambda x, y: x.at[idx].set(y, mode="drop"), sim, fresh)
             return branch
 
         def everyone(sim):
-            return _select(done, reset(keys), sim)
+            return select_envs(done, reset(keys, params), sim)
 
         branches = [lambda sim: sim] + [compact(c) for c in caps] + [everyone]
         count = jnp.sum(done.astype(jnp.int32))
@@ -84,16 +97,17 @@ class AutoReset(Wrapper):
 
     def step(self, state: State, action) -> State:
         env = self.env
-        sim, metrics, reward, flags, k_next = jax.vmap(env.transition)(state.pipeline_state, action)
-        done = flags[:, 0] | flags[:, 1]
+        tr = jax.vmap(env.transition)(state.pipeline_state, action)
+        sim, reward = tr.sim, tr.reward
+        done = tr.terminated | tr.truncated
         info0 = state.info
         ret = info0["return_so_far"] + reward
         length = info0["length_so_far"] + 1.0
-        next_sim = self.fresh_sims(done, k_next, sim)
-        info = {"truncation": flags[:, 1].astype(jnp.float32),
+        next_sim = self.fresh_sims(done, tr.reset_key, sim)
+        info = {"truncation": tr.truncated.astype(jnp.float32),
                 "episode_return": jnp.where(done, ret, info0["episode_return"]),
                 "episode_length": jnp.where(done, length, info0["episode_length"]),
-                "episode_success": jnp.where(done, flags[:, 0].astype(jnp.float32),
+                "episode_success": jnp.where(done, tr.terminated.astype(jnp.float32),
                                              info0["episode_success"]),
                 "return_so_far": jnp.where(done, 0.0, ret),
                 "length_so_far": jnp.where(done, 0.0, length)}
@@ -101,4 +115,4 @@ class AutoReset(Wrapper):
             info["terminal_obs"] = jax.vmap(env.observe)(sim)
         return State(pipeline_state=next_sim, obs=jax.vmap(env.observe)(next_sim),
                      reward=reward.astype(jnp.float32), done=done.astype(jnp.float32),
-                     metrics=metrics, info=info)
+                     metrics=tr.metrics, info=info)

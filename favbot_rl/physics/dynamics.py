@@ -19,7 +19,7 @@ import jax.numpy as jnp
 from flax import struct
 
 from favbot_rl.physics import model
-from favbot_rl.physics.params import NoiseConfig, RobotParams
+from favbot_rl.physics.params import RobotParams
 
 N_NORMALS = 9   # per sub-step: speed, f0 x3, mu x3, heading diffusion, kick size
 N_UNIFORMS = 1  # per sub-step: kick event
@@ -44,23 +44,25 @@ def init_noise_from(z: jnp.ndarray, p: RobotParams) -> NoiseState:
     return NoiseState(n.speed_sigma * z[0], n.f0_jitter_sigma * z[1:4], n.mu_jitter_sigma * z[4:7])
 
 
-def perturb(key: jax.Array, p: RobotParams, cfg: NoiseConfig, scale=1.0) -> RobotParams:
+def perturb(key: jax.Array, p: RobotParams, scale=1.0) -> RobotParams:
     """Per-episode robot: resonance shifts, Q / gain spread, CoM shift, friction, floor tilt.
 
-    ``scale`` multiplies every per-episode sigma (0 = nominal robot); it may be traced.
+    The sigmas are the robot's own (``p.spread``); ``scale`` multiplies every one of them
+    (0 = nominal robot); both may be traced.
     """
     k = p.num_modes
     z = jax.random.normal(key, (4 + 3 * k + 2 + 2,))
     zg, zm, zq, zgain = z[0], z[4:4 + k], z[4 + k:4 + 2 * k], z[4 + 2 * k:4 + 3 * k]
     zcom, ztilt, zmu = z[4 + 3 * k:6 + 3 * k], z[6 + 3 * k:8 + 3 * k], z[1]
     s = jnp.asarray(scale, jnp.float32)
+    sp = p.spread
     return p.replace(
-        f0_scale=p.f0_scale * (1.0 + s * (cfg.f0_global_sigma * zg + cfg.f0_mode_sigma * zm)),
-        mode_q=p.mode_q * jnp.exp(s * cfg.q_log_sigma * zq),
-        mode_gain=p.mode_gain * jnp.exp(s * cfg.gain_log_sigma * zgain),
-        com_cm=p.com_cm + s * (cfg.com_sigma_mm / 10.0) * zcom,
-        mu_s=p.mu_s * jnp.exp(s * cfg.mu_log_sigma * zmu),
-        tilt_floor_rad=p.tilt_floor_rad + s * jnp.deg2rad(cfg.tilt_sigma_deg) * ztilt,
+        f0_scale=p.f0_scale * (1.0 + s * (sp.f0_global_sigma * zg + sp.f0_mode_sigma * zm)),
+        mode_q=p.mode_q * jnp.exp(s * sp.q_log_sigma * zq),
+        mode_gain=p.mode_gain * jnp.exp(s * sp.gain_log_sigma * zgain),
+        com_cm=p.com_cm + s * sp.com_sigma_cm * zcom,
+        mu_s=p.mu_s * jnp.exp(s * sp.mu_log_sigma * zmu),
+        tilt_floor_rad=p.tilt_floor_rad + s * jnp.deg2rad(sp.tilt_sigma_deg) * ztilt,
     )
 
 
@@ -115,19 +117,34 @@ def substep(pose, ns: NoiseState, freq_khz, dt, p: RobotParams, d: model.Derived
     return new, ns, tw
 
 
+def integrate(pose, ns: NoiseState, freq_khz, dt, p: RobotParams, d: model.Derived, normals, uniforms):
+    """The one integrator: ``T`` sub-steps (``normals`` (T, N_NORMALS), ``uniforms``
+    (T, N_UNIFORMS)) at drive ``freq_khz`` for ``dt`` each (scalars or (T,) arrays).
+
+    Returns the final pose and noise state, and per sub-step poses (T, 3) and twists (T, 3).
+    The env, the characterisation sweep and the command-log replay all drive the robot here.
+    """
+    n_sub = normals.shape[0]
+    dtype = p.mu_s.dtype
+    freq = jnp.broadcast_to(jnp.asarray(freq_khz, dtype), (n_sub,))
+    dts = jnp.broadcast_to(jnp.asarray(dt, dtype), (n_sub,))
+
+    def body(carry, xs):
+        pose, ns = carry
+        f, h, zn, zu = xs
+        pose, ns, tw = substep(pose, ns, f, h, p, d, zn, zu)
+        return (pose, ns), (pose, tw)
+    (pose, ns), (poses, tws) = jax.lax.scan(body, (pose, ns), (freq, dts, normals, uniforms))
+    return pose, ns, poses, tws
+
+
 def actuate_from_draws(pose, ns: NoiseState, freq_khz, duration_s, p: RobotParams, normals, uniforms,
                        d: model.Derived | None = None):
     """Deterministic actuation given its draws (n_sub, ...). Returns pose, noise state, mean twist."""
     d = model.derive(p) if d is None else d
     n_sub = normals.shape[0]
     dt = jnp.asarray(duration_s, p.mu_s.dtype) / n_sub
-    freq = jnp.asarray(freq_khz, p.mu_s.dtype)
-
-    def body(carry, zs):
-        pose, ns = carry
-        pose, ns, tw = substep(pose, ns, freq, dt, p, d, zs[0], zs[1])
-        return (pose, ns), tw
-    (pose, ns), tws = jax.lax.scan(body, (pose, ns), (normals, uniforms))
+    pose, ns, _, tws = integrate(pose, ns, freq_khz, dt, p, d, normals, uniforms)
     return pose, ns, jnp.mean(tws, axis=0)
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import jax
 import numpy as np
 
-from favbot_rl.physics.model import HARMONICS, _EPS, _REF_TILT_EFF
+from favbot_rl.physics.model import _EPS, _REF_TILT_EFF, HARMONICS
 from favbot_rl.physics.params import RobotParams
 
 

@@ -108,6 +108,30 @@ class NoiseConfig:
 
 
 @dataclasses.dataclass(frozen=True)
+class ElectricalConfig:
+    """The robot's electrical budget (paper Table III): what each part draws, and the battery."""
+    battery_v: float = 3.7         # LiPo cell
+    battery_mah: float = 40.0
+    mcu_w: float = 0.660           # drawn whenever the robot is on
+    driver_w: float = 0.007
+    boost_w: float = 0.140
+    camera_w: float = 0.375        # only while capturing (the vision pipeline)
+    piezo_nf: float = 13.9         # P = f C V_eff^2 / 2 (4 mW at 1 kHz with the 24 V drive)
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise cfgio.ConfigError(f"electrical.{f.name} must be a finite number >= 0, got {v!r}")
+        for name in ("battery_v", "battery_mah", "piezo_nf"):
+            _positive(f"electrical.{name}", getattr(self, name))
+
+    @property
+    def battery_j(self) -> float:
+        return self.battery_v * self.battery_mah * 3.6
+
+
+@dataclasses.dataclass(frozen=True)
 class RobotConfig:
     """The whole robot: geometry, material, drive, contact mechanics and modes."""
     name: str
@@ -131,6 +155,7 @@ class RobotConfig:
     tilt_drift_cm_s_per_deg: float = 0.3  # downhill drift of a vibrating robot per degree
     substrate: str = "glass"
     noise: NoiseConfig = NoiseConfig()
+    electrical: ElectricalConfig = ElectricalConfig()
 
     def __post_init__(self):
         if len(self.bristles) != 3:
@@ -179,6 +204,40 @@ class NoiseParams:
 
 
 @struct.dataclass
+class SpreadParams:
+    """Traced per-episode randomisation scales of ``dynamics.perturb`` (see ``NoiseConfig``)."""
+    f0_global_sigma: jnp.ndarray
+    f0_mode_sigma: jnp.ndarray
+    q_log_sigma: jnp.ndarray
+    gain_log_sigma: jnp.ndarray
+    com_sigma_cm: jnp.ndarray
+    mu_log_sigma: jnp.ndarray
+    tilt_sigma_deg: jnp.ndarray
+
+    @classmethod
+    def from_config(cls, n: NoiseConfig) -> "SpreadParams":
+        f32 = jnp.float32
+        return cls(f0_global_sigma=f32(n.f0_global_sigma), f0_mode_sigma=f32(n.f0_mode_sigma),
+                   q_log_sigma=f32(n.q_log_sigma), gain_log_sigma=f32(n.gain_log_sigma),
+                   com_sigma_cm=f32(n.com_sigma_mm / 10.0), mu_log_sigma=f32(n.mu_log_sigma),
+                   tilt_sigma_deg=f32(n.tilt_sigma_deg))
+
+
+@struct.dataclass
+class PowerParams:
+    """Traced electrical budget (``ElectricalConfig``; the piezo's drive voltage is the robot's)."""
+    base_w: jnp.ndarray      # () MCU + driver + boost converter, drawn whenever the robot is on
+    camera_w: jnp.ndarray    # () while the vision pipeline runs
+    piezo_nf: jnp.ndarray    # () piezo capacitance
+    battery_j: jnp.ndarray   # () battery energy
+
+    @classmethod
+    def from_config(cls, e: ElectricalConfig) -> "PowerParams":
+        return cls(base_w=jnp.float32(e.mcu_w + e.driver_w + e.boost_w), camera_w=jnp.float32(e.camera_w),
+                   piezo_nf=jnp.float32(e.piezo_nf), battery_j=jnp.float32(e.battery_j))
+
+
+@struct.dataclass
 class RobotParams:
     """Traced parameters of the bristle model (all float32 arrays). K modes, 3 contacts."""
     diameter_m: jnp.ndarray      # (3,) bristle diameters
@@ -210,6 +269,8 @@ class RobotParams:
     mode_share: jnp.ndarray      # (K, 3) signed participation at the contacts
     f0_scale: jnp.ndarray        # (K,) per-episode multiplicative resonance shift
     noise: "NoiseParams"         # per-sub-step noise scales
+    spread: "SpreadParams"       # per-episode randomisation scales
+    power: "PowerParams"         # electrical budget
 
     @property
     def num_modes(self) -> int:
@@ -254,6 +315,8 @@ class RobotParams:
             mode_share=f32([m.share for m in cfg.modes]),
             f0_scale=f32(np.ones(k)),
             noise=NoiseParams.from_config(cfg.noise),
+            spread=SpreadParams.from_config(cfg.noise),
+            power=PowerParams.from_config(cfg.electrical),
         )
 
 

@@ -22,13 +22,14 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from torch import nn
 import torch.nn.functional as F
+from torch import nn
 
+from favbot_rl.config import DATA_ROOT
 from favbot_rl.io import atomic_write
 
 HEIGHT, WIDTH, NUM_CLASSES = 30, 40, 4
-SHIPPED = Path(__file__).resolve().parent.parent / "data" / "cnn" / "lenet.safetensors"
+SHIPPED = DATA_ROOT / "cnn" / "lenet.safetensors"
 
 
 class LeNet(nn.Module):
@@ -107,7 +108,7 @@ def train(images: np.ndarray, labels: np.ndarray, epochs: int = 20, batch_size: 
 
     Seeded and deterministic for a given (data, seed, bf16, threads). ``bf16`` runs the
     forward/backward under CPU bf16 autocast (master weights and Adam stay fp32), which
-    this AMX CPU runs about 2x faster; evaluation is always fp32. Returns the model (eval
+    CPUs with AMX run faster (``benchmarks/vision_bench.py``); evaluation is always fp32. Returns the model (eval
     mode) and a history dict: per-epoch ``loss``, ``train_accuracy``, ``val_accuracy``
     (when validation data is given) and ``train_seconds``.
     """

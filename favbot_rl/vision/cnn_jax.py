@@ -30,6 +30,9 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from favbot_rl import camera
+from favbot_rl.config import CONFIG_ROOT, DATA_ROOT, load
+
 HEIGHT, WIDTH, NUM_CLASSES = 30, 40, 4
 CHUNK = 128   # frames per loop step of the batched forward pass
 
@@ -58,7 +61,7 @@ def load_params(path: str | Path) -> dict:
 
 
 #: the shipped weights (the same file as ``favbot_rl.vision.cnn.SHIPPED``; no torch import)
-SHIPPED = Path(__file__).resolve().parent.parent / "data" / "cnn" / "lenet.safetensors"
+SHIPPED = DATA_ROOT / "cnn" / "lenet.safetensors"
 
 
 def load_shipped_params() -> dict:
@@ -115,8 +118,9 @@ def logits(params: dict, frames: jnp.ndarray, impl: str = "conv") -> jnp.ndarray
     x = frames.reshape((-1, 1, HEIGHT, WIDTH)).astype(jnp.float32) / 255.0
     n = x.shape[0]
     chunk = max(1, min(CHUNK, n))
-    # Always a loop over chunks, even of one: XLA:CPU runs these convolutions ~3-5x faster
-    # inside a loop body than as a top-level op, and chunks keep the features in cache.
+    # Always a loop over chunks, even of one: XLA:CPU runs these convolutions faster inside
+    # a loop body than as a top-level op (benchmarks/vision_bench.py), and chunks keep the
+    # features in cache.
     x = jnp.pad(x, ((0, -n % chunk), (0, 0), (0, 0), (0, 0)))
     out = jax.lax.map(lambda c: _forward(params, c, _CONVS[impl]),
                       x.reshape((-1, chunk, 1, HEIGHT, WIDTH))).reshape(-1, NUM_CLASSES)[:n]
@@ -138,8 +142,6 @@ def predict_class(params: dict, frames: jnp.ndarray, impl: str = "conv") -> jnp.
 def camera_setup(name: str = "default"):
     """(params, static, source) of the environment camera: ``configs/camera/<name>.yaml``
     when it exists, else ``CameraConfig()``'s defaults (``source`` says which)."""
-    from favbot_rl import camera
-    from favbot_rl.config import CONFIG_ROOT, load
 
     if (CONFIG_ROOT / "camera" / f"{name}.yaml").exists():
         cfg, source = load(camera.CameraConfig, name, "camera"), f"configs/camera/{name}.yaml"
@@ -179,7 +181,6 @@ def rendered_eval_set(n: int = 5000, seed: int = 0, camera_name: str = "default"
     """Frames rendered by ``favbot_rl.camera`` at random poses and their true classes:
     (uint8 (n, 30, 40), int64 (n,)) [+ (poses, targets) if ``return_poses``].
     ``randomise`` also draws per-frame photometry (poses stay the same)."""
-    from favbot_rl import camera
 
     params, static, _ = camera_setup(camera_name)
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(0xCA3,)))

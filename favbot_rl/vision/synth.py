@@ -24,9 +24,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import multiprocessing as mp
 import os
 from concurrent.futures import ProcessPoolExecutor
-import multiprocessing as mp
 
 import cv2
 import numpy as np

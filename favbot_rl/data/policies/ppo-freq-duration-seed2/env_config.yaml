@@ -9,13 +9,6 @@ vision_s: 3.59
 vision_std_s: 0.12
 success_radius_cm: 4.0
 max_time_s: 300.0
-battery_v: 3.7
-battery_mah: 40.0
-mcu_w: 0.66
-driver_w: 0.007
-boost_w: 0.14
-camera_w: 0.375
-piezo_nf: 13.9
 reward_progress: 1.0
 reward_time: 0.15
 reward_success: 20.0

@@ -1,0 +1,278 @@
+"""Stable-Baselines3 training for ``favbot-rl train --algo ppo-sb3|dqn-sb3``.
+
+    favbot-rl train --algo ppo-sb3 --env favbot/FAVbot-v0 --timesteps 200000 --seed 0 --out runs/s0
+    favbot-rl train --algo dqn-sb3 --env favbot/FAVbotDurationFlat-v0 --out runs/d0
+    favbot-rl train --resume runs/s0 --timesteps 400000   # continue: model + optimiser state
+
+On ``FavbotSB3VecEnv`` (the JAX batch as one SB3 ``VecEnv``) wrapped in ``VecMonitor``,
+with ``SmallImageCNN`` as the features extractor. The run directory receives
+``config.yaml`` (the resolved ``SB3Config``), ``env_config.yaml``, ``model.zip`` (SB3's
+``model.save``: policy, optimiser state, timestep count; written atomically, every
+``checkpoint_every`` env steps and at the end), optionally ``replay_buffer.pkl`` (DQN) and
+``tb/`` (SB3's TensorBoard scalars plus ``episode/success``, ``episode/time_s``).
+
+Same seed -> same run (SB3's ``set_random_seed`` seeds python, numpy, torch and the env's
+JAX key; torch runs with ``torch_threads`` threads). A resumed run loads the model with its
+optimiser state and continues the step count (``reset_num_timesteps=False``); the RNG
+streams after a resume are re-seeded from ``seed`` and the step count, so a resumed run is
+reproducible but not bit-identical to an uninterrupted one.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from pathlib import Path
+from typing import Literal
+
+from favbot_rl.agents.config import env_config_for
+from favbot_rl.config import ConfigError, load, save
+from favbot_rl.envs.config import EnvConfig, ScenarioConfig
+from favbot_rl.envs.registration import ENV_CONFIGS
+
+SB3_ALGOS = ("ppo-sb3", "dqn-sb3")
+#: env ids each algorithm trains on (DQN needs a single Discrete action: the flat variant)
+VALID_ENVS = {"ppo-sb3": ("favbot/FAVbot-v0", "favbot/FAVbotDuration-v0"),
+              "dqn-sb3": ("favbot/FAVbotDurationFlat-v0",)}
+#: default train config name per algorithm (configs/train/<name>.yaml)
+DEFAULT_SB3_CONFIGS = {"ppo-sb3": "ppo_sb3", "dqn-sb3": "dqn_sb3"}
+MODEL_FILE = "model.zip"
+REPLAY_FILE = "replay_buffer.pkl"
+
+
+@dataclasses.dataclass(frozen=True)
+class SB3Config:
+    """SB3 PPO or DQN on ``FavbotSB3VecEnv`` with ``SmallImageCNN``."""
+    algo: Literal["ppo-sb3", "dqn-sb3"] = "ppo-sb3"
+    env_id: str = "favbot/FAVbot-v0"      # registered env id (see VALID_ENVS per algo)
+    scenario: ScenarioConfig | None = None  # replaces the env config's scenario when given
+    max_time_s: float | None = None       # replaces the env config's mission time limit when given
+    seed: int = 0                         # same seed -> same run
+    total_timesteps: int = 1_000_000      # env steps over the whole run (all envs together)
+    num_envs: int = 32                    # parallel envs of the batched VecEnv
+    torch_threads: int = 1                # torch intra-op threads (<= 2 on the 2-core machine)
+    learning_rate: float = 3e-4
+    gamma: float = 0.99
+    batch_size: int = 256                 # PPO minibatch / DQN sample size
+    max_grad_norm: float = 0.5
+    features_dim: int = 64                # SmallImageCNN output features
+    channels: tuple[int, int] = (16, 32)  # SmallImageCNN conv channels
+    net_arch: tuple[int, ...] = (64,)     # MLP after the extractor (PPO: pi and vf each; DQN: q)
+    # PPO
+    n_steps: int = 64                     # rollout length per env and update
+    n_epochs: int = 4
+    gae_lambda: float = 0.95
+    clip_range: float = 0.2
+    ent_coef: float = 0.01
+    vf_coef: float = 0.5
+    # DQN
+    buffer_size: int = 50_000
+    learning_starts: int = 1_000
+    train_freq: int = 4                   # env steps (per env) between gradient phases
+    gradient_steps: int = 1
+    target_update_interval: int = 1_000
+    tau: float = 1.0
+    exploration_fraction: float = 0.2
+    exploration_initial_eps: float = 1.0
+    exploration_final_eps: float = 0.05
+    save_replay_buffer: bool = False      # also write replay_buffer.pkl (large) for DQN resume
+    # run
+    checkpoint_every: int = 0             # env steps between model saves (0: only at the end)
+
+    def __post_init__(self):
+        if self.env_id not in ENV_CONFIGS:
+            raise ConfigError(f"env_id {self.env_id!r} is not one of {sorted(ENV_CONFIGS)}")
+        if self.algo not in VALID_ENVS:  # direct construction (YAML is checked by its Literal)
+            raise ConfigError(f"sb3.algo {self.algo!r} is not one of {list(SB3_ALGOS)}")
+        valid = VALID_ENVS[self.algo]
+        if self.env_id not in valid:
+            raise ConfigError(f"{self.algo} does not train on {self.env_id!r}; valid env ids: {list(valid)}")
+        for name in ("total_timesteps", "num_envs", "torch_threads", "batch_size", "features_dim",
+                     "n_steps", "n_epochs", "buffer_size", "train_freq", "gradient_steps",
+                     "target_update_interval"):
+            if not getattr(self, name) >= 1:
+                raise ConfigError(f"sb3.{name} must be >= 1, got {getattr(self, name)!r}")
+        for name in ("learning_starts", "checkpoint_every"):
+            if getattr(self, name) < 0:
+                raise ConfigError(f"sb3.{name} must be >= 0, got {getattr(self, name)!r}")
+        if any(c < 1 for c in self.channels) or any(h < 1 for h in self.net_arch):
+            raise ConfigError(f"sb3.channels / net_arch must be >= 1, got {self.channels!r} / {self.net_arch!r}")
+        for name in ("learning_rate", "clip_range", "max_grad_norm"):
+            if not getattr(self, name) > 0:
+                raise ConfigError(f"sb3.{name} must be > 0, got {getattr(self, name)!r}")
+        for name in ("gamma", "gae_lambda", "tau", "exploration_fraction", "exploration_initial_eps",
+                     "exploration_final_eps"):
+            if not 0.0 <= getattr(self, name) <= 1.0:
+                raise ConfigError(f"sb3.{name} must be in [0, 1], got {getattr(self, name)!r}")
+        for name in ("ent_coef", "vf_coef"):
+            if getattr(self, name) < 0:
+                raise ConfigError(f"sb3.{name} must be >= 0, got {getattr(self, name)!r}")
+        if self.max_time_s is not None and not self.max_time_s > 0:
+            raise ConfigError(f"sb3.max_time_s must be > 0, got {self.max_time_s!r}")
+        if self.algo == "ppo-sb3" and self.batch_size > self.num_envs * self.n_steps:
+            raise ConfigError(f"sb3.batch_size={self.batch_size} exceeds num_envs * n_steps = "
+                              f"{self.num_envs * self.n_steps}")
+
+    def replace(self, **kw) -> "SB3Config":
+        return dataclasses.replace(self, **kw)
+
+
+def check_env(algo: str, env_id: str) -> None:
+    """ValueError unless ``algo`` trains on ``env_id`` (DQN only on the flat variant)."""
+    if algo not in VALID_ENVS:
+        raise ValueError(f"algo {algo!r} is not one of {list(SB3_ALGOS)}")
+    if env_id not in VALID_ENVS[algo]:
+        raise ValueError(f"--algo {algo} does not train on {env_id!r}; valid env ids: {list(VALID_ENVS[algo])}"
+                         + (" (DQN needs one Discrete action: the flat frequency x duration variant)"
+                            if algo == "dqn-sb3" else ""))
+
+
+def load_sb3_config(name_or_path: str | Path, **overrides) -> SB3Config:
+    """An ``SB3Config`` from ``configs/train/<name>.yaml`` or a YAML path, then ``overrides``."""
+    cfg = load(SB3Config, name_or_path, "train")
+    return dataclasses.replace(cfg, **overrides) if overrides else cfg
+
+
+def resolve_env_config(cfg: SB3Config) -> EnvConfig:
+    """The env config the run trains on: the env id's, with the config's overrides."""
+    return env_config_for(cfg.env_id, scenario=cfg.scenario, max_time_s=cfg.max_time_s)
+
+
+def progress_bar_available() -> bool:
+    """SB3's ``progress_bar=True`` needs tqdm and rich."""
+    try:
+        import rich  # noqa: F401
+        import tqdm  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def make_venv(cfg: SB3Config, env_cfg: EnvConfig | None = None):
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    from favbot_rl.envs.adapters.sb3_vec_env import FavbotSB3VecEnv
+
+    env_cfg = env_cfg if env_cfg is not None else resolve_env_config(cfg)
+    return VecMonitor(FavbotSB3VecEnv(cfg.num_envs, config=env_cfg, seed=cfg.seed))
+
+
+def policy_kwargs(cfg: SB3Config) -> dict:
+    from favbot_rl.envs.adapters.sb3_vec_env import SmallImageCNN
+
+    kw = dict(features_extractor_class=SmallImageCNN,
+              features_extractor_kwargs=dict(features_dim=cfg.features_dim, channels=tuple(cfg.channels)))
+    arch = list(cfg.net_arch)
+    kw["net_arch"] = dict(pi=arch, vf=arch) if cfg.algo == "ppo-sb3" else arch
+    return kw
+
+
+def make_model(cfg: SB3Config, venv, tensorboard_log: str | None = None):
+    """A fresh SB3 PPO or DQN for ``cfg`` on ``venv`` (seeded with ``cfg.seed``)."""
+    if cfg.algo == "ppo-sb3":
+        from stable_baselines3 import PPO
+        return PPO("CnnPolicy", venv, learning_rate=cfg.learning_rate, n_steps=cfg.n_steps,
+                   batch_size=cfg.batch_size, n_epochs=cfg.n_epochs, gamma=cfg.gamma,
+                   gae_lambda=cfg.gae_lambda, clip_range=cfg.clip_range, ent_coef=cfg.ent_coef,
+                   vf_coef=cfg.vf_coef, max_grad_norm=cfg.max_grad_norm, policy_kwargs=policy_kwargs(cfg),
+                   tensorboard_log=tensorboard_log, seed=cfg.seed, device="cpu", verbose=0)
+    from stable_baselines3 import DQN
+    return DQN("CnnPolicy", venv, learning_rate=cfg.learning_rate, buffer_size=cfg.buffer_size,
+               learning_starts=cfg.learning_starts, batch_size=cfg.batch_size, tau=cfg.tau, gamma=cfg.gamma,
+               train_freq=cfg.train_freq, gradient_steps=cfg.gradient_steps,
+               target_update_interval=cfg.target_update_interval,
+               exploration_fraction=cfg.exploration_fraction,
+               exploration_initial_eps=cfg.exploration_initial_eps,
+               exploration_final_eps=cfg.exploration_final_eps, max_grad_norm=cfg.max_grad_norm,
+               policy_kwargs=policy_kwargs(cfg), tensorboard_log=tensorboard_log, seed=cfg.seed,
+               device="cpu", verbose=0)
+
+
+def algo_class(algo: str):
+    from stable_baselines3 import DQN, PPO
+    return PPO if algo == "ppo-sb3" else DQN
+
+
+def save_model(model, out: Path, cfg: SB3Config) -> Path:
+    """``model.save`` into ``out/model.zip`` atomically (temp name, then ``os.replace``)."""
+    path = Path(out) / MODEL_FILE
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        model.save(tmp)
+        os.replace(tmp, path)
+        if cfg.algo == "dqn-sb3" and cfg.save_replay_buffer:
+            rtmp = path.with_name(f".{REPLAY_FILE}.{os.getpid()}.tmp")
+            model.save_replay_buffer(rtmp)
+            os.replace(rtmp, Path(out) / REPLAY_FILE)
+    finally:
+        for p in path.parent.glob(f".*.{os.getpid()}.tmp"):
+            p.unlink(missing_ok=True)
+    return path
+
+
+def _callbacks(cfg: SB3Config, out: Path):
+    import numpy as np
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class EpisodeStats(BaseCallback):
+        """Logs mission time and success of finished episodes; saves the model periodically."""
+
+        def _on_training_start(self) -> None:
+            self._times, self._succ = [], []
+            self._last_save = self.model.num_timesteps
+
+        def _on_step(self) -> bool:
+            for done, info in zip(self.locals["dones"], self.locals["infos"]):
+                if done:
+                    self._times.append(float(info.get("time_s", np.nan)))
+                    self._succ.append(float(info.get("is_success", False)))
+            if self._times and len(self._times) >= cfg.num_envs:
+                self.logger.record("episode/time_s", float(np.nanmean(self._times)))
+                self.logger.record("episode/success", float(np.mean(self._succ)))
+                self._times, self._succ = [], []
+            if cfg.checkpoint_every and self.num_timesteps - self._last_save >= cfg.checkpoint_every:
+                save_model(self.model, out, cfg)
+                self._last_save = self.num_timesteps
+            return True
+
+    return EpisodeStats()
+
+
+def train(cfg: SB3Config, out: str | Path, resume: bool = False, tensorboard: bool = True,
+          progress: bool = True):
+    """Train (or continue) an SB3 run in ``out``; returns the model. Writes config + model."""
+    import torch
+
+
+    out = Path(out)
+    torch.set_num_threads(min(cfg.torch_threads, 2))
+    env_cfg = resolve_env_config(cfg)
+    out.mkdir(parents=True, exist_ok=True)
+    save(cfg, out / "config.yaml")
+    save(env_cfg, out / "env_config.yaml")
+    venv = make_venv(cfg, env_cfg)
+    tb = str(out / "tb") if tensorboard else None
+    if resume:
+        model = algo_class(cfg.algo).load(out / MODEL_FILE, env=venv, device="cpu", tensorboard_log=tb)
+        if cfg.algo == "dqn-sb3" and (out / REPLAY_FILE).exists():
+            model.load_replay_buffer(out / REPLAY_FILE)
+        # reproducible continuation: re-seed python/numpy/torch and the env from seed + step count
+        model.set_random_seed(cfg.seed + model.num_timesteps)
+        remaining = cfg.total_timesteps - model.num_timesteps
+    else:
+        model = make_model(cfg, venv, tensorboard_log=tb)
+        remaining = cfg.total_timesteps
+    if remaining > 0:
+        model.learn(total_timesteps=remaining, callback=_callbacks(cfg, out), tb_log_name="sb3",
+                    reset_num_timesteps=not resume, progress_bar=progress and progress_bar_available())
+    save_model(model, out, cfg)
+    venv.close()
+    return model
+
+
+def saved_config(run_dir: str | Path) -> SB3Config | None:
+    """The ``SB3Config`` of an SB3 run directory, or None if ``run_dir`` is not an SB3 run."""
+    run_dir = Path(run_dir)
+    if not (run_dir / MODEL_FILE).exists() or not (run_dir / "config.yaml").exists():
+        return None
+    return load_sb3_config(run_dir / "config.yaml")

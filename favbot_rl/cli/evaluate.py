@@ -1,0 +1,85 @@
+"""``favbot-rl evaluate``: a controller in closed loop, N episodes batched: the paper's
+fixed table (CNN or oracle classes), or a learned policy (``--controller policy --policy
+NAME|PATH``: a shipped policy, ``favbot-rl policies``, or a ``favbot-rl train`` run directory)."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+
+def register(sub) -> None:
+    p = sub.add_parser("evaluate", help="run the table (CNN), oracle or a learned policy for N "
+                                        "episodes, write metrics.json")
+    p.add_argument("--controller", default="table",
+                   help="table (CNN + table, the paper's) | oracle (true class + table) | "
+                        "policy (a learned policy, --policy)")
+    p.add_argument("--policy", default=None, metavar="NAME|PATH",
+                   help="with --controller policy: a shipped policy name (favbot-rl policies) or "
+                        "a run directory of favbot-rl train (its latest checkpoint)")
+    p.add_argument("--actuation", default="set1", help="set1 | set2 | a table YAML path "
+                                                       "(ignored by --controller policy)")
+    p.add_argument("--episodes", type=int, default=100)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--scenario", default="static",
+                   help="static | moving | a ScenarioConfig YAML path (configs/scenario/)")
+    p.add_argument("--out", required=True, type=Path, help="output directory")
+    p.set_defaults(func=run)
+
+
+def _fmt(stat: dict, digits: int = 1) -> str:
+    if stat["mean"] is None:
+        return "n/a"
+    lo, hi = stat["ci95"]
+    ci = "" if lo is None else f" [{lo:.{digits}f}, {hi:.{digits}f}]"
+    return f"{stat['mean']:.{digits}f}{ci}"
+
+
+def run(args) -> int:
+    from favbot_rl.actuation import load_table
+    from favbot_rl.analysis.evaluate import evaluate, load_scenario
+    from favbot_rl.control.registry import make_controller
+    from favbot_rl.io import atomic_write_json
+
+    if args.episodes < 1:
+        raise ValueError(f"--episodes must be an integer >= 1, got {args.episodes}")
+    if args.seed < 0:
+        raise ValueError(f"--seed must be an integer >= 0, got {args.seed}")
+    env_cfg, extra = None, {}
+    if args.controller == "policy":
+        from favbot_rl.config import to_dict
+        from favbot_rl.control.learned import policy_controller, shipped_policies
+
+        if args.policy is None:
+            raise ValueError("--controller policy needs --policy NAME|PATH; shipped policies: "
+                             f"{shipped_policies()}")
+        controller, pol = policy_controller(args.policy)
+        env_cfg = pol.env_cfg        # the env it was trained in (the scenario is --scenario's)
+        extra = {"policy": pol.name, "policy_env_id": pol.cfg.env_id,
+                 "policy_action_mode": pol.env_cfg.action_mode,
+                 "policy_fixed_duration_s": pol.env_cfg.duration_s
+                 if pol.env_cfg.action_mode == "frequency" else None,
+                 "policy_training_scenario": to_dict(pol.env_cfg.scenario)}
+    else:
+        if args.policy is not None:
+            raise ValueError("--policy is only for --controller policy")
+        controller = make_controller(args.controller)   # ValueError lists the valid names
+    table = load_table(args.actuation)               # ConfigError (a ValueError) lists set1, set2
+    scenario = load_scenario(args.scenario)
+    t0 = time.perf_counter()
+    metrics = evaluate(controller, table, args.episodes, args.seed, scenario, env_cfg)
+    metrics.update(extra)
+    metrics["wall_s_incl_compile"] = time.perf_counter() - t0
+    metrics["actuation_name"] = str(args.actuation) if args.controller != "policy" else None
+    metrics["scenario_name"] = str(args.scenario)
+    path = atomic_write_json(args.out / "metrics.json", metrics)
+    sr = metrics["success_rate"]
+    what = controller.name if args.controller == "policy" else f"{args.controller} / {args.actuation}"
+    print(f"evaluate {what} / {args.scenario}: {args.episodes} episodes "
+          f"in {metrics['wall_s_incl_compile']:.1f} s (incl. compile) -> {path}")
+    print(f"  success {sr['mean']:.3f} [{sr['ci95'][0]:.3f}, {sr['ci95'][1]:.3f}]; mission time "
+          f"{_fmt(metrics['mission_time_s'])} s; energy {_fmt(metrics['energy_j'])} J; cycles "
+          f"{_fmt(metrics['cycles'])} (search {_fmt(metrics['search_cycles'])}); turn reversals "
+          f"{_fmt(metrics['turn_reversals_per_episode'], 2)}; final distance "
+          f"{_fmt(metrics['final_distance_cm'])} cm")
+    return 0

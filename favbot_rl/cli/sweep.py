@@ -1,0 +1,55 @@
+"""``favbot-rl sweep``: the paper's frequency characterisation, in simulation."""
+
+from __future__ import annotations
+
+import csv
+import io
+import time
+from pathlib import Path
+
+
+def register(sub) -> None:
+    p = sub.add_parser("sweep", help="drive every frequency 1..100 kHz, track the marks, Eq. 1-9")
+    p.add_argument("--out", required=True, type=Path, help="output directory")
+    p.add_argument("--robot", default="favbot", help="robot config name or YAML path")
+    p.add_argument("--trials", type=int, default=16, help="trials per frequency (default 16)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
+    p.set_defaults(func=run)
+
+
+def write_outputs(result: dict, out: Path, plots: bool = True) -> None:
+    from favbot_rl.io import atomic_write_json, atomic_write_text
+    records = result["records"]
+    atomic_write_json(out / "sweep.json", {"records": records})
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(records[0]), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(records)
+    atomic_write_text(out / "sweep.csv", buf.getvalue())
+    if plots:
+        from favbot_rl.analysis.plots import sweep as sweep_plots
+        sweep_plots.plot_sweep(records, out / "sweep.png")
+        sweep_plots.plot_trajectories(result["marks"], out / "trajectories.png", fps=result["settings"].fps)
+
+
+def run(args) -> int:
+    from favbot_rl.analysis.characterise import run_sweep
+    from favbot_rl.physics.params import load_robot
+
+    if args.trials < 1:
+        raise ValueError(f"--trials must be >= 1, got {args.trials}")
+    cfg = load_robot(args.robot)
+    t0 = time.perf_counter()
+    result = run_sweep(cfg, trials=args.trials, seed=args.seed)
+    elapsed = time.perf_counter() - t0
+    write_outputs(result, args.out, plots=not args.no_plots)
+    rec = result["records"]
+    best_v = max(rec, key=lambda r: r["v"])
+    best_w = max(rec, key=lambda r: abs(r["omega"]))
+    print(f"sweep of {cfg.name!r}: {args.trials} trials x 100 frequencies in {elapsed:.1f} s "
+          f"(incl. compile) -> {args.out}")
+    print(f"  max v {best_v['v']:.2f} cm/s at {best_v['freq_khz']} kHz; "
+          f"max |omega| {abs(best_w['omega']):.3f} rad/s at {best_w['freq_khz']} kHz "
+          f"({'CCW' if best_w['omega'] > 0 else 'CW'})")
+    return 0
