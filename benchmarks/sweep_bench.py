@@ -19,7 +19,7 @@ from favbot_rl.physics.params import load_robot
 def main(trials: int = 16) -> dict:
     cfg = load_robot()
     params = cfg.params()
-    sweep = make_sweep_fn(cfg, SweepSettings(), trials)
+    sweep = make_sweep_fn(SweepSettings(), trials)
     t0 = time.perf_counter()
     jax.block_until_ready(sweep(jax.random.PRNGKey(0), params))
     first = time.perf_counter() - t0

@@ -120,15 +120,18 @@ def reference_rate(seconds: float = 3.0) -> float:
 
     env = FavbotEnv()
     p = model_np.to_numpy(env.nominal)
-    cam = env.cam_params
+    cam = env.default_params.camera
     rng = np.random.default_rng(0)
-    pose, ns = np.zeros(3), (0.0, np.zeros(3), np.zeros(3))
+    pose, ns = np.zeros(3), (0.0, np.zeros(3), np.zeros(3), 0.0)
     target = np.array([40.0, 5.0, np.pi])
+    k = env.static.kick_slots
     steps, t0 = 0, time.perf_counter()
     while time.perf_counter() - t0 < seconds:
         freq = int(rng.integers(1, 101))
-        pose, ns, _ = model_np.actuate_from_draws(pose, ns, freq, 1.0, p, rng.standard_normal((1, 9)),
-                                                  rng.random((1, 1)))
+        pose, ns, _ = model_np.integrate(pose, ns, [freq], [1.0], [True], p, rng.standard_normal((1, 4)),
+                                         rng.exponential(size=(1, k)), rng.standard_normal((1, k)),
+                                         rng.standard_normal((1, 6)))
+        ns = (ns[0], ns[1], ns[2], ns[3] + 3.59)                  # the vision pause
         camera_ref.render_np(pose, target, cam, np.uint32(steps), env.cam_static)
         steps += 1
     return steps / (time.perf_counter() - t0)

@@ -1,39 +1,149 @@
-"""Re-fit the nominal robot (configs/robot/favbot.yaml) to the paper's sweep targets.
+"""Fit the nominal robot (configs/robot/favbot.yaml) from beam theory to the paper's sweep.
 
-    JAX_PLATFORMS=cpu python experiments/fit_nominal_robot.py [--from CONFIG] [--out PATH]
+    JAX_PLATFORMS=cpu python experiments/fit_nominal_robot.py [--out favbot_rl/configs/robot/favbot.yaml]
+        [--targets CSV] [--starts 8] [--steps 2500] [--seed 0] [--name favbot] [--warm ROBOT]
 
-The committed config came out of a chain of such fits (an initial hand-built mode set ->
-multi-start fits while the noise defaults were settled -> fine-tunes like this one with 48
-perturbed robots per loss evaluation). This script runs the last link: a fine-tune that
-starts from a config and writes the fitted one with its report.
+The whole chain, scripted:
+
+1. The mode plan (``PLAN``): ten resonances, each tied to one bristle, an effective tip
+   boundary condition and mode order. Its f0 starts where the target table peaks
+   (picked by hand from ``favbot_rl/data/paper_sweep_targets.csv``, the nearest
+   beam-theory mode of a plausible boundary condition), Q at 8, and a slip direction,
+   rectification phase and contact participation that give the feature's sign (the sign
+   structure of the earlier fit, rounded). The calibration factor is f0 / beam theory.
+2. The fit (``favbot_rl.analysis.fit_robot``): the target table's misfit (the paper's two
+   magnitudes and the no-motion bands strongly, the unprinted values weakly), priors
+   pulling every calibration factor toward beam theory and Q toward low values inside
+   2-30, hinges on the continuous response (0.05 kHz grid: nothing above 1.1 x the paper's
+   maxima, stillness inside the bands), margins on the stated maxima and turns, and the same
+   facts on robots drawn from the manufacturing tolerances. Multi-start Adam with the dead
+   zone sharpening, then L-BFGS; the best start is kept.
+3. The check: the sweep features (``favbot_rl.analysis.paper``) on 10 seeds x 16 trials,
+   the continuous maxima on a 0.01 kHz grid; written beside the YAML as ``.report.json``.
+
+``--warm ROBOT`` starts from a fitted robot instead of the plan (the ensemble's fits).
 """
 
+from __future__ import annotations
+
 import argparse
+import dataclasses
 import json
+import math
+import time
 from pathlib import Path
 
+import jax
+import jax.numpy as jnp
+import numpy as np
+
 from favbot_rl import config
-from favbot_rl.analysis import calibrate
+from favbot_rl.analysis import calibrate, fit_robot, paper
+from favbot_rl.analysis.characterise import run_sweep
+from favbot_rl.config import DATA_ROOT
 from favbot_rl.io import atomic_write_json
-from favbot_rl.physics.params import NoiseConfig, load_robot
+from favbot_rl.physics import model
+from favbot_rl.physics.params import BEAM_EIGENVALUES, BristleConfig, ModeConfig, RobotConfig, load_robot
 
-TARGETS = Path(__file__).resolve().parent.parent / "favbot_rl" / "data" / "paper_sweep_targets.csv"
+TARGETS = DATA_ROOT / "paper_sweep_targets.csv"
+BRISTLES = (BristleConfig("front", 0.66, 12.0, 0.0), BristleConfig("left", 0.51, 12.0, 120.0),
+            BristleConfig("right", 0.79, 12.0, -120.0))
+#: (bristle, boundary, order, start f0 kHz, phi deg, psi deg, share (front, left, right), gain)
+PLAN = (
+    (1, "free", 1, 2.3, 0.0, 30.0, (0.9, 0.8, 0.9), 0.09),      # 2 kHz forward, slight CCW
+    (1, "guided", 1, 3.8, 0.0, -50.0, (0.8, 0.9, 0.8), 0.25),   # 3-4 kHz, CW
+    (0, "guided", 1, 5.4, 0.0, -15.0, (0.7, 0.8, 0.9), 0.16),   # 5 kHz, straight
+    (2, "guided", 1, 7.1, -80.0, 0.0, (0.5, 1.1, 0.6), 0.03),   # 7 kHz, CCW
+    (1, "pinned", 1, 9.6, 0.0, 30.0, (5.0, 0.8, 0.7), 0.09),    # 9 kHz, fastest, CW
+    (0, "pinned", 1, 11.3, 0.0, -10.0, (0.0, 0.9, 1.0), 0.12),  # 11 kHz, CCW
+    (1, "pinned", 2, 35.0, 75.0, -10.0, (1.0, 1.0, -0.9), 0.05),  # 35 kHz, lateral drift
+    (2, "pinned", 2, 61.7, -95.0, 15.0, (0.7, 0.9, -0.9), 0.06),  # 60-62 kHz
+    (0, "free", 3, 56.5, 100.0, -15.0, (0.3, -0.8, 0.5), 0.05),   # 56-58 kHz, tight CW
+    (1, "guided", 3, 59.0, -100.0, -70.0, (0.2, 0.7, -0.8), 0.15),  # 59 kHz, fastest CCW turn
+)
+#: the check's seeds and trials
+CHECK_SEEDS, CHECK_TRIALS = tuple(range(10)), 16
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--from", dest="start", default="favbot")
-    ap.add_argument("--out", default="runs/fit/favbot.yaml")
-    ap.add_argument("--steps", type=int, default=2000)
-    ap.add_argument("--starts", type=int, default=4)
-    args = ap.parse_args()
-    cfg = load_robot(args.start).replace(noise=NoiseConfig())
-    sweep = calibrate.read_sweep_csv(TARGETS)
-    fitted, report = calibrate.fit(cfg, sweep, starts=args.starts, steps=args.steps, init_noise=0.01,
-                                   n_perturb=48, sensitive_khz=(9, 10, 11))
+def beam_khz(bristle: BristleConfig, boundary: str, order: int, wave_speed: float) -> float:
+    """Euler-Bernoulli clamped-root frequency of one bristle, kHz."""
+    lam = BEAM_EIGENVALUES[boundary][order - 1]
+    length, d = bristle.length_mm * 1e-3, bristle.diameter_mm * 1e-3
+    return 1e-3 * lam ** 2 / (2 * math.pi * length ** 2) * (d / 4) * wave_speed
+
+
+def plan_robot(name: str = "favbot") -> RobotConfig:
+    """The robot of the mode plan: calibration factors from where the targets peak."""
+    template = RobotConfig(name=name, bristles=BRISTLES, modes=(ModeConfig(0, "free", 1, 1.0, 8.0, 0.1, 0.0, 0.0,
+                                                                           (1.0, 1.0, 1.0)),))
+    c = math.sqrt(template.youngs_modulus_gpa * 1e9 / template.density_kg_m3)
+    modes = tuple(ModeConfig(bristle=b, boundary=bc, order=o, calib=round(f / beam_khz(BRISTLES[b], bc, o, c), 5),
+                             q=8.0, gain=g, phi_deg=phi, psi_deg=psi, share=share)
+                  for b, bc, o, f, phi, psi, share, g in PLAN)
+    return dataclasses.replace(template, modes=modes, speed_scale_cm_s=16.0)
+
+
+def check(cfg: RobotConfig, seeds=CHECK_SEEDS, trials=CHECK_TRIALS) -> dict:
+    """The paper's features on several seeded sweeps, and the continuous maxima."""
+    per_seed = []
+    for s in seeds:
+        feats = paper.sweep_features(run_sweep(cfg, trials=trials, seed=int(s))["records"])
+        per_seed.append({"seed": int(s), "failed": paper.failed(feats)})
+    return {"seeds": [int(s) for s in seeds], "trials": trials, "per_seed": per_seed,
+            "all_hold": all(not r["failed"] for r in per_seed),
+            "continuous": fit_robot.continuous_maxima(cfg.params())}
+
+
+def fit(start: RobotConfig, targets, *, starts: int, steps: int, seed: int, spec=fit_robot.PaperFit(),
+        init_noise=None) -> tuple[RobotConfig, dict]:
+    base = start.params()
+    v0 = calibrate._to_vars(base, spec.q_range)
+    if init_noise is None:   # broad over the shape of each resonance, narrow over where it sits
+        k = base.num_modes
+        init_noise = calibrate.FitVars(jnp.full(k, 0.02), jnp.full(k, 0.5), jnp.full(k, 0.2), jnp.full(k, 0.3),
+                                       jnp.full(k, 0.3), jnp.full((k, 3), 0.2), jnp.float32(0.05))
+    loss = fit_robot.make_loss(targets, base, spec, seed=seed)
+    finals, losses = calibrate.optimise(loss, v0, starts=starts, steps=steps, lr=0.01, seed=seed,
+                                        init_noise=init_noise, soft_hi=0.3, soft_lo=float(start.softness),
+                                        polish_steps=300)
+    best = int(jnp.argmin(losses))
+    vbest = jax.tree_util.tree_map(lambda a: a[best], finals)
+    fitted = calibrate.to_config(start, calibrate._to_params(vbest, base, float(start.softness), spec.q_range))
+    return fitted, calibrate.fit_report(fitted, targets, best, losses)
+
+
+def main(argv=None) -> dict:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", default="favbot_rl/configs/robot/favbot.yaml")
+    ap.add_argument("--targets", default=str(TARGETS))
+    ap.add_argument("--report", default=None,
+                    help="report JSON (default experiments/results/robot/<name>.report.json)")
+    ap.add_argument("--name", default="favbot")
+    ap.add_argument("--warm", default=None, help="start from this robot (name or YAML) instead of the plan")
+    ap.add_argument("--starts", type=int, default=8)
+    ap.add_argument("--steps", type=int, default=2500)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--check-seeds", type=int, default=len(CHECK_SEEDS))
+    ap.add_argument("--check-trials", type=int, default=CHECK_TRIALS)
+    args = ap.parse_args(argv)
+    t0 = time.perf_counter()
+    start = load_robot(args.warm).replace(name=args.name) if args.warm else plan_robot(args.name)
+    targets = calibrate.read_sweep_csv(args.targets)
+    fitted, report = fit(start, targets, starts=args.starts, steps=args.steps, seed=args.seed)
+    report["fit_s"] = time.perf_counter() - t0
+    report["check"] = check(fitted, seeds=range(args.check_seeds), trials=args.check_trials)
+    report["targets"] = str(args.targets)
+    report["q"] = [m.q for m in fitted.modes]
+    report["calib"] = [m.calib for m in fitted.modes]
+    report["f0_khz"] = np.round(np.asarray(model.mode_frequencies_khz(fitted.params())), 3).tolist()
     config.save(fitted, args.out)
-    atomic_write_json(Path(args.out).with_suffix(".report.json"), report)
-    print(json.dumps({k: report[k] for k in ("loss", "rms_v", "rms_omega")}))
+    report_path = Path(args.report or Path(__file__).resolve().parent / "results" / "robot" / f"{args.name}.report.json")
+    atomic_write_json(report_path, report)
+    print(json.dumps({"loss": report["loss"], "rms_v": report["rms_v"], "rms_omega": report["rms_omega"],
+                      "all_hold": report["check"]["all_hold"], "continuous": report["check"]["continuous"],
+                      "failed": [r for r in report["check"]["per_seed"] if r["failed"]],
+                      "seconds": round(time.perf_counter() - t0)}, indent=1))
+    return report
 
 
 if __name__ == "__main__":

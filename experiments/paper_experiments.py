@@ -32,7 +32,7 @@ from favbot_rl.analysis.stats import mean_ci
 from favbot_rl.envs.config import EnvConfig
 from favbot_rl.envs.core import FavbotEnv
 from favbot_rl.io import atomic_write_json, atomic_write_text
-from favbot_rl.physics import dynamics
+from favbot_rl.physics import dynamics, model
 
 ROOT = Path(__file__).resolve().parent
 
@@ -45,18 +45,14 @@ def scouting_trace(seed: int = 0, segment_s: float = 3.0, segments: int = 8, dt:
     robot = env.nominal
     per = int(round(segment_s / dt))
     freq = np.repeat(np.array([58.0 if s % 2 == 0 else 59.0 for s in range(segments)]), per)
-    pose0 = jnp.array([0.0, 0.0, 0.0])
+    start = np.arange(len(freq)) % per == 0                     # each segment is one actuation
     ns0 = dynamics.init_noise(jax.random.PRNGKey(seed + 1), robot)
 
     @jax.jit
     def run(key):
-        def body(carry, xs):
-            pose, ns = carry
-            f, k = xs
-            pose, ns, _ = dynamics.actuate(k, pose, ns, f, dt, robot, 1)
-            return (pose, ns), pose
-        _, poses = jax.lax.scan(body, (pose0, ns0),
-                                (jnp.asarray(freq), jax.random.split(key, len(freq))))
+        draws = dynamics.draw(key, len(freq), dynamics.FRAME_KICK_SLOTS)
+        _, _, poses, _ = dynamics.integrate(jnp.zeros(3), ns0, jnp.asarray(freq), dt, jnp.asarray(start),
+                                            robot, model.derive(robot), draws)
         return poses
     poses = np.concatenate([np.zeros((1, 3)), np.asarray(run(sim.key))])
     t = dt * np.arange(len(poses))
@@ -80,7 +76,7 @@ def _turn_per_cycle(ro) -> dict:
 
 def _pick(ro, want_initial_search: int = 4, count: int = 3) -> list[int]:
     """Successful episodes, those with ``want_initial_search`` SEARCH cycles first."""
-    st = episode_stats(ro, 4.0)
+    st = episode_stats(ro)
     ok = np.flatnonzero(st["success"])
     order = sorted(ok, key=lambda i: (abs(int(st["initial_search_cycles"][i]) - want_initial_search), i))
     return [int(i) for i in order[:count]] or [0]
@@ -197,8 +193,8 @@ def main() -> None:
                 print(f"{scen:7s} {ctrl:6s} {tab}: success {m['success_rate']['mean']:.3f}, "
                       f"reversals {m['turn_reversals_per_episode']['mean']:.2f}", flush=True)
     res["overcorrection"] = {
-        ctrl: _paired(episode_stats(rollouts["static", ctrl, "set1"], 4.0)["turn_reversals"],
-                      episode_stats(rollouts["static", ctrl, "set2"], 4.0)["turn_reversals"])
+        ctrl: _paired(episode_stats(rollouts["static", ctrl, "set1"])["turn_reversals"],
+                      episode_stats(rollouts["static", ctrl, "set2"])["turn_reversals"])
         for ctrl in ("table", "oracle")}
     res["turn_per_cycle_deg"] = {tab: _turn_per_cycle(rollouts["static", "table", tab])
                                  for tab in ("set1", "set2")}
@@ -215,11 +211,11 @@ def main() -> None:
                                     suptitle="static star, Set 1 (CNN + table)")
     episode_plots.plot_trajectories(r2, picks, out / "fig10b_static_set2.png",
                                     suptitle="static star, Set 2 (CNN + table), same worlds")
-    st_m = episode_stats(rm, 4.0)
+    st_m = episode_stats(rm)
     mv = int(np.argmax(st_m["placements_reached"] + 0.01 * st_m["success"]))
     episode_plots.plot_trajectories(rm, [mv], out / "fig10c_moving.png",
                                     suptitle="moving target, 3 placements, Set 1 (CNN + table)")
-    st2 = episode_stats(r2, 4.0)
+    st2 = episode_stats(r2)
     rev2 = st2["turn_reversals"]
     # a reached episode with the most reversals (ties: the shortest), else the most reversals
     score = rev2 * 1000.0 - st2["cycles"] + 1e6 * st2["success"]

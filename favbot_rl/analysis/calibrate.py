@@ -78,10 +78,14 @@ def read_sweep_csv(path_or_text: str | Path) -> Sweep:
     return Sweep(**cols)
 
 
+#: the default range of Q a fit may reach (``FitVars.q_logit``)
+Q_RANGE = (1.0, 300.0)
+
+
 # The fitted subset of RobotParams, in unconstrained coordinates.
 class FitVars(NamedTuple):
     log_calib: jnp.ndarray   # (K,)
-    q_logit: jnp.ndarray     # (K,) Q = 1 + 299 sigmoid
+    q_logit: jnp.ndarray     # (K,) Q = lo + (hi - lo) sigmoid, (lo, hi) the fit's Q range
     log_gain: jnp.ndarray    # (K,)
     phi: jnp.ndarray         # (K,)
     psi: jnp.ndarray         # (K,)
@@ -89,14 +93,16 @@ class FitVars(NamedTuple):
     log_speed: jnp.ndarray   # ()
 
 
-def _to_vars(p: RobotParams) -> FitVars:
-    qn = jnp.clip((p.mode_q - 1.0) / 299.0, 1e-4, 1 - 1e-4)
+def _to_vars(p: RobotParams, q_range=Q_RANGE) -> FitVars:
+    lo, hi = q_range
+    qn = jnp.clip((p.mode_q - lo) / (hi - lo), 1e-4, 1 - 1e-4)
     return FitVars(jnp.log(p.mode_calib), jnp.log(qn / (1 - qn)), jnp.log(p.mode_gain),
                    p.mode_phi, p.mode_psi, p.mode_share, jnp.log(p.speed_scale))
 
 
-def _to_params(v: FitVars, base: RobotParams, softness) -> RobotParams:
-    return base.replace(mode_calib=jnp.exp(v.log_calib), mode_q=1.0 + 299.0 * jax.nn.sigmoid(v.q_logit),
+def _to_params(v: FitVars, base: RobotParams, softness, q_range=Q_RANGE) -> RobotParams:
+    lo, hi = q_range
+    return base.replace(mode_calib=jnp.exp(v.log_calib), mode_q=lo + (hi - lo) * jax.nn.sigmoid(v.q_logit),
                         mode_gain=jnp.exp(v.log_gain), mode_phi=v.phi, mode_psi=v.psi,
                         mode_share=v.share, speed_scale=jnp.exp(v.log_speed),
                         softness=jnp.asarray(softness, jnp.float32))
@@ -139,7 +145,7 @@ def make_loss(sweep: Sweep, base: RobotParams, *, n_perturb=8, seed=0, dead_marg
             ns = dynamics.init_noise(k2, q)
             d = model.derive(q)
             tw = jax.vmap(lambda f: model.twist(f, q, d, ns.f0, ns.mu))(freqs)
-            return tw * jnp.exp(ns.speed - 0.5 * q.noise.speed_sigma ** 2)
+            return tw * (1.0 + ns.speed)
         pred = jnp.mean(jax.vmap(noisy_twist)(keys), axis=0)
         fit = jnp.mean(optax.huber_loss(pred / scale, target / scale, delta=1.0))
         margin = jax.vmap(_margin, in_axes=(0, None))(freqs, p)
@@ -159,30 +165,26 @@ def make_loss(sweep: Sweep, base: RobotParams, *, n_perturb=8, seed=0, dead_marg
 _twists = jax.jit(jax.vmap(model.twist, in_axes=(0, None)))
 
 
-def fit(cfg: RobotConfig, sweep: Sweep, *, starts: int = 16, steps: int = 3000, lr: float = 0.01,
-        seed: int = 0, init_noise: float = 0.1, n_perturb: int = 16,
-        sensitive_khz: tuple[int, ...] = (), polish_steps: int = 200) -> tuple[RobotConfig, dict]:
-    """Fit ``cfg``'s modes to ``sweep``; returns the fitted config and a report.
-
-    ``sensitive_khz``: frequencies observed to be erratic (the paper's 9-11 kHz); the fit
-    then places exactly those above the bounce threshold. Each start runs ``steps`` of Adam
-    while the dead zone sharpens, then ``polish_steps`` of L-BFGS on the sharp loss.
-    """
-    base = cfg.params()
-    loss = make_loss(sweep, base, n_perturb=n_perturb, seed=seed, sensitive_khz=sensitive_khz)
-    v0 = _to_vars(base)
+def optimise(loss, v0: FitVars, *, starts: int, steps: int, lr: float, seed: int, init_noise: float,
+             soft_hi: float, soft_lo: float, polish_steps: int):
+    """Minimise ``loss(vars, softness)`` from ``starts`` jittered copies of ``v0`` (start 0 is
+    ``v0`` itself; ``init_noise`` a scale, or a ``FitVars`` of scales per variable): Adam while
+    the dead zone sharpens from ``soft_hi`` to ``soft_lo``, then L-BFGS on the sharp loss.
+    Returns every start's final vars and loss."""
     keys = jax.random.split(jax.random.PRNGKey(seed), starts)
+    scales = init_noise if isinstance(init_noise, FitVars) else jax.tree_util.tree_map(
+        lambda _: init_noise, v0)
 
     def jitter(key):
         leaves, tree = jax.tree_util.tree_flatten(v0)
         ks = jax.random.split(key, len(leaves))
-        new = [leaf + init_noise * jax.random.normal(k, leaf.shape) for leaf, k in zip(leaves, ks)]
+        new = [leaf + sc * jax.random.normal(k, leaf.shape)
+               for leaf, k, sc in zip(leaves, ks, jax.tree_util.tree_leaves(scales))]
         return jax.tree_util.tree_unflatten(tree, new)
 
     inits = jax.vmap(jitter)(keys)
     inits = jax.tree_util.tree_map(lambda a, b: a.at[0].set(b), inits, v0)  # start 0 = the prior
     opt = optax.adam(lr)
-    soft_hi, soft_lo = 0.3, float(cfg.softness)
 
     def run(v):
         state = opt.init(v)
@@ -206,21 +208,41 @@ def fit(cfg: RobotConfig, sweep: Sweep, *, starts: int = 16, steps: int = 3000, 
             upd, state = lbfgs.update(g, state, v, value=val, grad=g, value_fn=sharp)
             return (optax.apply_updates(v, upd), state), val
         (v, _), _ = jax.lax.scan(polish, (v, lbfgs.init(v)), None, polish_steps)
-        return v, sharp(v), hist
+        return v, sharp(v)
 
-    finals, final_loss, _ = jax.jit(jax.vmap(run))(inits)
+    return jax.jit(jax.vmap(run))(inits)
+
+
+def fit(cfg: RobotConfig, sweep: Sweep, *, starts: int = 16, steps: int = 3000, lr: float = 0.01,
+        seed: int = 0, init_noise: float = 0.1, n_perturb: int = 16,
+        sensitive_khz: tuple[int, ...] = (), polish_steps: int = 200) -> tuple[RobotConfig, dict]:
+    """Fit ``cfg``'s modes to ``sweep``; returns the fitted config and a report.
+
+    ``sensitive_khz``: frequencies observed to be erratic (the paper's 9-11 kHz); the fit
+    then places exactly those above the bounce threshold. Each start runs ``steps`` of Adam
+    while the dead zone sharpens, then ``polish_steps`` of L-BFGS on the sharp loss.
+    """
+    base = cfg.params()
+    loss = make_loss(sweep, base, n_perturb=n_perturb, seed=seed, sensitive_khz=sensitive_khz)
+    soft_lo = float(cfg.softness)
+    finals, final_loss = optimise(loss, _to_vars(base), starts=starts, steps=steps, lr=lr, seed=seed,
+                                  init_noise=init_noise, soft_hi=0.3, soft_lo=soft_lo,
+                                  polish_steps=polish_steps)
     best = int(jnp.argmin(final_loss))
     vbest = jax.tree_util.tree_map(lambda a: a[best], finals)
     fitted = to_config(cfg, _to_params(vbest, base, soft_lo))
+    return fitted, fit_report(fitted, sweep, best, final_loss)
+
+
+def fit_report(fitted: RobotConfig, sweep: Sweep, best: int, losses) -> dict:
+    """Per-frequency errors and rms of a fitted robot's noise-free twist against ``sweep``."""
     pred = np.asarray(_twists(jnp.asarray(sweep.freq_khz, jnp.float32), fitted.params()))
     err = pred - np.stack([sweep.v_t, sweep.v_l, sweep.omega], -1)
-    report = {"best_start": best, "loss": float(final_loss[best]),
-              "losses": [float(x) for x in final_loss],
-              "per_frequency": [{"freq_khz": int(f), "err_v_t": float(e[0]), "err_v_l": float(e[1]),
-                                 "err_omega": float(e[2])} for f, e in zip(sweep.freq_khz, err)],
-              "rms_v": float(np.sqrt(np.mean(err[:, :2] ** 2))),
-              "rms_omega": float(np.sqrt(np.mean(err[:, 2] ** 2)))}
-    return fitted, report
+    return {"best_start": best, "loss": float(losses[best]), "losses": [float(x) for x in losses],
+            "per_frequency": [{"freq_khz": int(f), "err_v_t": float(e[0]), "err_v_l": float(e[1]),
+                               "err_omega": float(e[2])} for f, e in zip(sweep.freq_khz, err)],
+            "rms_v": float(np.sqrt(np.mean(err[:, :2] ** 2))),
+            "rms_omega": float(np.sqrt(np.mean(err[:, 2] ** 2)))}
 
 
 def to_config(cfg: RobotConfig, p: RobotParams) -> RobotConfig:

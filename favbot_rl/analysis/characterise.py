@@ -11,15 +11,18 @@ omega = d theta / dt, each averaged over the frames, then over the trials.
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 
+from favbot_rl.actuation import COMMANDED_KHZ
 from favbot_rl.physics import dynamics, model
 from favbot_rl.physics.params import RobotConfig, RobotParams
 
-FREQS_KHZ = np.arange(1, 101)
+FREQS_KHZ = COMMANDED_KHZ
+
 #: the paper's labels a-w: a-o = 1-15 kHz, p = 35 kHz, q-w = 56-62 kHz
 LABELS = dict(zip(list(range(1, 16)) + [35] + list(range(56, 63)), "abcdefghijklmnopqrstuvw"))
 
@@ -73,7 +76,7 @@ def motion_metrics(poses: jnp.ndarray, fps: float, window: int) -> jnp.ndarray:
     return jnp.stack([v.mean(), v_t.mean(), v_l.mean(), omega.mean()])
 
 
-def make_trial_fn(cfg: RobotConfig, settings: SweepSettings):
+def make_trial_fn(settings: SweepSettings):
     """A pure function (key, freq_khz, params) -> (metrics (4,), marks (T+1, 2, 2))."""
     n, fps, offset = settings.n_frames, settings.fps, settings.mark_offset_cm
 
@@ -81,10 +84,11 @@ def make_trial_fn(cfg: RobotConfig, settings: SweepSettings):
         k_pert, k_ns, k_act, k_mark = jax.random.split(key, 4)
         p = dynamics.perturb(k_pert, p, settings.perturb_scale)
         ns = dynamics.init_noise(k_ns, p)
-        normals, uniforms = dynamics.draw(k_act, n)
+        draws = dynamics.draw(k_act, n, dynamics.FRAME_KICK_SLOTS)
         pose0 = jnp.zeros(3, jnp.float32)
-        _, _, poses, _ = dynamics.integrate(pose0, ns, freq_khz, 1.0 / fps, p, model.derive(p),
-                                            normals, uniforms)
+        # one actuation of n frames: the frames are the pieces of its drive
+        _, _, poses, _ = dynamics.integrate(pose0, ns, freq_khz, 1.0 / fps, jnp.arange(n) == 0, p,
+                                            model.derive(p), draws)
         poses = jnp.concatenate([pose0[None], poses], axis=0)
         marks = marks_from_poses(poses, offset)
         marks = marks + settings.mark_noise_cm * jax.random.normal(k_mark, marks.shape)
@@ -92,12 +96,11 @@ def make_trial_fn(cfg: RobotConfig, settings: SweepSettings):
     return trial
 
 
-def make_sweep_fn(cfg: RobotConfig, settings: SweepSettings, trials: int):
-    """Jitted (key, params) -> metrics (100, trials, 4), marks (100, trials, T+1, 2, 2)."""
-    trial = make_trial_fn(cfg, settings)
+def sweep_fn(settings: SweepSettings, trials: int):
+    """Pure (key, params) -> metrics (100, trials, 4), marks (100, trials, T+1, 2, 2)."""
+    trial = make_trial_fn(settings)
     freqs = jnp.asarray(FREQS_KHZ, jnp.float32)
 
-    @jax.jit
     def sweep(key, p: RobotParams):
         keys = jax.random.split(key, (len(FREQS_KHZ), trials))
         per_f = jax.vmap(jax.vmap(trial, in_axes=(0, None, None)), in_axes=(0, 0, None))
@@ -105,12 +108,18 @@ def make_sweep_fn(cfg: RobotConfig, settings: SweepSettings, trials: int):
     return sweep
 
 
+@functools.lru_cache(maxsize=8)
+def make_sweep_fn(settings: SweepSettings, trials: int):
+    """``sweep_fn`` jitted, one compile per (settings, trials): the robot is traced."""
+    return jax.jit(sweep_fn(settings, trials))
+
+
 def run_sweep(cfg: RobotConfig, trials: int = 16, seed: int = 0,
               settings: SweepSettings = SweepSettings()) -> dict:
     """Run the sweep; returns the records (paper format) and the raw per-trial arrays."""
     if trials < 1:
         raise ValueError(f"trials must be >= 1, got {trials}")
-    metrics, marks = make_sweep_fn(cfg, settings, trials)(jax.random.PRNGKey(seed), cfg.params())
+    metrics, marks = make_sweep_fn(settings, trials)(jax.random.PRNGKey(seed), cfg.params())
     metrics, marks = np.asarray(metrics, np.float64), np.asarray(marks)
     mean, std = metrics.mean(axis=1), metrics.std(axis=1, ddof=1) if trials > 1 else np.zeros_like(metrics[:, 0])
     records = [{"freq_khz": int(f), "v": float(mean[i, 0]), "v_t": float(mean[i, 1]),
@@ -118,3 +127,17 @@ def run_sweep(cfg: RobotConfig, trials: int = 16, seed: int = 0,
                 "v_std": float(std[i, 0]), "omega_std": float(std[i, 3])}
                for i, f in enumerate(FREQS_KHZ)]
     return {"records": records, "metrics": metrics, "marks": marks, "settings": settings}
+
+
+def continuous_response(cfg: RobotConfig, step_khz: float = 0.01) -> list[dict]:
+    """The noise-free twist on a fine frequency grid over 1-100 kHz (the response between the
+    commanded frequencies), one record per frequency."""
+    if not 0.0 < step_khz <= 1.0:
+        raise ValueError(f"step_khz must be in (0, 1] kHz, got {step_khz!r}")
+    grid = np.round(np.arange(1.0, 100.0 + 1e-9, step_khz), 6)
+    tw = np.asarray(_grid_twist(jnp.asarray(grid, jnp.float32), cfg.params()), np.float64)
+    return [{"freq_khz": float(f), "v": float(np.hypot(t[0], t[1])), "v_t": float(t[0]), "v_l": float(t[1]),
+             "omega": float(t[2])} for f, t in zip(grid, tw)]
+
+
+_grid_twist = jax.jit(jax.vmap(model.twist, in_axes=(0, None)))

@@ -61,6 +61,7 @@ class Rollout(NamedTuple):
     classes: Any       # (N, T) int32 class acted on; -1 once the episode is done
     freq_khz: Any      # (N, T) drive frequency; 0 once done
     duration_s: Any    # (N, T) actuation duration; 0 once done
+    touched: Any       # (N, T) bool: the drive passed within the success radius of the active star
     success: Any       # (N,) bool reached (the last placement of) the star
     done: Any          # (N,) bool terminated or truncated before the cycle cap
     cycles: Any        # (N,) int32 control cycles run
@@ -116,7 +117,8 @@ def make_rollout(env: FavbotEnv, controller: Controller, episodes: int, max_cycl
                 "time_s": jnp.zeros((n, t_max + 1)).at[:, 0].set(time0),
                 "distance_cm": jnp.zeros((n, t_max + 1)).at[:, 0].set(dist0),
                 "classes": jnp.full((n, t_max), -1, jnp.int32),
-                "freq_khz": jnp.zeros((n, t_max)), "duration_s": jnp.zeros((n, t_max))}
+                "freq_khz": jnp.zeros((n, t_max)), "duration_s": jnp.zeros((n, t_max)),
+                "touched": jnp.zeros((n, t_max), bool)}
         if record_frames:
             bufs["frames"] = jnp.zeros((n, t_max + 1, env.cam_static.rows, env.cam_static.cols),
                                        jnp.uint8).at[:, 0].set(frames_of(state))
@@ -139,6 +141,7 @@ def make_rollout(env: FavbotEnv, controller: Controller, episodes: int, max_cycl
             bufs["freq_khz"] = bufs["freq_khz"].at[:, t].set(jnp.where(active, new.metrics["freq_khz"], 0.0))
             bufs["duration_s"] = bufs["duration_s"].at[:, t].set(
                 jnp.where(active, new.metrics["duration_s"], 0.0))
+            bufs["touched"] = bufs["touched"].at[:, t].set(active & (new.metrics["touched"] > 0))
             for name, val in (("pose", pose), ("target", tgt), ("time_s", time), ("distance_cm", dist)):
                 bufs[name] = bufs[name].at[:, t + 1].set(val)
             if record_frames:
@@ -168,7 +171,7 @@ def _cached_rollout(env: FavbotEnv, generator, controller, episodes, max_cycles,
     return _ROLLOUTS[key][1]
 
 
-def episode_stats(ro: Rollout, success_radius_cm: float) -> dict[str, np.ndarray]:
+def episode_stats(ro: Rollout) -> dict[str, np.ndarray]:
     """Per-episode quantities (numpy (N,) arrays) from a rollout."""
     modes = ro.modes
     n = modes.shape[0]
@@ -179,15 +182,14 @@ def episode_stats(ro: Rollout, success_radius_cm: float) -> dict[str, np.ndarray
     first_other = np.where((modes >= 0) & ~searching, 1, 0).argmax(axis=1)
     never = ~((modes >= 0) & ~searching).any(axis=1)
     initial = np.where(never, searching.sum(axis=1), first_other)
-    # star placements reached: within the radius while that placement was active
+    # star placements reached: a drive passed within the radius while that placement was active
     mt = np.asarray(ro.move_times)
     t = np.asarray(ro.time_s)
-    placement = (t[:, :, None] >= mt[:, None, :]).sum(-1) - 1                # (N, T + 1)
-    valid = np.arange(t.shape[1])[None, :] <= cycles[:, None]
-    close = (np.asarray(ro.distance_cm) < success_radius_cm) & valid
+    placement = (t[:, :-1, None] >= mt[:, None, :]).sum(-1) - 1           # (N, T) at each cycle's start
+    touched = np.asarray(ro.touched)
     reached = np.zeros(mt.shape, bool)
     for k in range(mt.shape[1]):
-        reached[:, k] = (close & (placement == k)).any(axis=1)
+        reached[:, k] = (touched & (placement == k)).any(axis=1)
     return {"success": np.asarray(ro.success), "done": np.asarray(ro.done), "cycles": cycles,
             "time_s": t[idx, cycles], "energy_j": np.asarray(ro.energy_j),
             "final_distance_cm": np.asarray(ro.distance_cm)[idx, cycles],
@@ -266,5 +268,5 @@ def evaluate(controller: Controller | str, table: ActuationTable | str, episodes
     metrics = {"controller": controller.name, "seed": seed,
                "actuation": table.to_dict() if controller.act is None else "policy (no table)",
                "scenario": to_dict(sc) if generator is None else "custom generator",
-               "max_cycles": t_max, **summarize(episode_stats(ro, env_cfg.success_radius_cm))}
+               "max_cycles": t_max, **summarize(episode_stats(ro))}
     return (metrics, ro) if return_rollout else metrics

@@ -99,15 +99,15 @@ def _frames(schedule: list[Actuation], fps: float) -> tuple[np.ndarray, ...]:
 
 
 @jax.jit
-def _rollout(key: jax.Array, p: RobotParams, perturb_scale, freq, dt):
-    """Pure: one perturbed robot driven frame by frame. Returns poses (T, 3), twists (T, 3)."""
+def _rollout(key: jax.Array, p: RobotParams, perturb_scale, freq, dt, start):
+    """Pure: one perturbed robot driven frame by frame. Returns poses (T, 3)."""
     k_pert, k_ns, k_act = jax.random.split(key, 3)
     p = dynamics.perturb(k_pert, p, perturb_scale)
     ns = dynamics.init_noise(k_ns, p)
-    normals, uniforms = dynamics.draw(k_act, freq.shape[0])
-    _, _, poses, tws = dynamics.integrate(jnp.zeros(3, jnp.float32), ns, freq, dt, p, model.derive(p),
-                                          normals, uniforms)
-    return poses, tws
+    draws = dynamics.draw(k_act, freq.shape[0], dynamics.FRAME_KICK_SLOTS)
+    _, _, poses, path = dynamics.integrate(jnp.zeros(3, jnp.float32), ns, freq, dt, start, p,
+                                           model.derive(p), draws)
+    return poses, path.twist.reshape(freq.shape[0], -1, 3)[:, 0]
 
 
 def replay(commands: str | Path, cfg: RobotConfig, hold_s: float = DEFAULT_HOLD_S,
@@ -131,7 +131,9 @@ def replay(commands: str | Path, cfg: RobotConfig, hold_s: float = DEFAULT_HOLD_
         raise ValueError("the command log has no actuation (no command 1..100) to replay; "
                          + ("it is empty" if not fw.state.events else "only registrations"))
     freq, dt, seg, t_end = _frames(schedule, float(fps))
-    poses, tws = _rollout(jax.random.PRNGKey(int(seed)), cfg.params(), jnp.float32(perturb_scale), jnp.asarray(freq), jnp.asarray(dt, jnp.float32))
+    start = np.concatenate([[True], seg[1:] != seg[:-1]])    # frames that begin an actuation
+    poses, tws = _rollout(jax.random.PRNGKey(int(seed)), cfg.params(), jnp.float32(perturb_scale),
+                          jnp.asarray(freq), jnp.asarray(dt, jnp.float32), jnp.asarray(start))
     poses = np.concatenate([np.zeros((1, 3)), np.asarray(poses, np.float64)])
     t = np.concatenate([[0.0], t_end])
     return Replay(t=t, poses=poses, freq_khz=np.concatenate([[0], freq.astype(np.int64)]),

@@ -15,6 +15,9 @@ def register(sub) -> None:
     p.add_argument("--trials", type=int, default=16, help="trials per frequency (default 16)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
+    p.add_argument("--noise-free", action="store_true",
+                   help="instead: the nominal robot's noise-free response on a fine grid (response.json/csv)")
+    p.add_argument("--step-khz", type=float, default=0.01, help="grid step of --noise-free, kHz (default 0.01)")
     p.set_defaults(func=run)
 
 
@@ -22,15 +25,38 @@ def write_outputs(result: dict, out: Path, plots: bool = True) -> None:
     from favbot_rl.io import atomic_write_json, atomic_write_text
     records = result["records"]
     atomic_write_json(out / "sweep.json", {"records": records})
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=list(records[0]), lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(records)
-    atomic_write_text(out / "sweep.csv", buf.getvalue())
+    atomic_write_text(out / "sweep.csv", _table(records))
     if plots:
         from favbot_rl.analysis.plots import sweep as sweep_plots
         sweep_plots.plot_sweep(records, out / "sweep.png")
         sweep_plots.plot_trajectories(result["marks"], out / "trajectories.png", fps=result["settings"].fps)
+
+
+def _table(records: list[dict]) -> str:
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(records[0]), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(records)
+    return buf.getvalue()
+
+
+def run_noise_free(cfg, args) -> int:
+    from favbot_rl.analysis.characterise import continuous_response
+    from favbot_rl.io import atomic_write_json, atomic_write_text
+
+    records = continuous_response(cfg, args.step_khz)
+    atomic_write_json(args.out / "response.json", {"robot": cfg.name, "step_khz": args.step_khz,
+                                                   "records": records})
+    atomic_write_text(args.out / "response.csv", _table(records))
+    if not args.no_plots:
+        from favbot_rl.analysis.plots import sweep as sweep_plots
+        sweep_plots.plot_response(records, args.out / "response.png")
+    best_v = max(records, key=lambda r: r["v"])
+    best_w = max(records, key=lambda r: abs(r["omega"]))
+    print(f"noise-free response of {cfg.name!r} on a {args.step_khz:g} kHz grid -> {args.out}")
+    print(f"  max v {best_v['v']:.2f} cm/s at {best_v['freq_khz']:g} kHz; max |omega| "
+          f"{abs(best_w['omega']):.3f} rad/s at {best_w['freq_khz']:g} kHz")
+    return 0
 
 
 def run(args) -> int:
@@ -40,6 +66,8 @@ def run(args) -> int:
     if args.trials < 1:
         raise ValueError(f"--trials must be >= 1, got {args.trials}")
     cfg = load_robot(args.robot)
+    if args.noise_free:
+        return run_noise_free(cfg, args)
     t0 = time.perf_counter()
     result = run_sweep(cfg, trials=args.trials, seed=args.seed)
     elapsed = time.perf_counter() - t0

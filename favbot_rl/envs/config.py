@@ -5,8 +5,8 @@ from __future__ import annotations
 import dataclasses
 from typing import Literal, get_args
 
-from favbot_rl.actuation import ACTION_NVEC, check_action_duration, load_table
-from favbot_rl.config import ConfigError, load
+from favbot_rl.actuation import ACTION_NVEC, DURATION_ACTION_MAX_S, check_action_duration, load_table
+from favbot_rl.config import CONFIG_ROOT, ConfigError, load
 
 ActionMode = Literal["frequency", "duration", "duration_flat", "modes"]
 #: what the policy sees: the camera frame, the paper's CNN's class probabilities on it, or the
@@ -27,6 +27,7 @@ class ScenarioConfig:
     move_every_s: float = 60.0          # simulated time between re-placements
     move_distance_cm: tuple[float, float] = (15.0, 35.0)  # new star distance from the old one
     robot_randomization: float = 1.0    # scale of the per-episode robot perturbation (0 = nominal)
+    f0_scale_range: tuple[float, float] = (1.0, 1.0)  # every resonance x U(low, high) per episode (an unknown robot)
     brightness_jitter: float = 0.05     # per-episode camera brightness offset, uniform +-
     contrast_jitter: float = 0.10       # per-episode relative contrast change, uniform +-
 
@@ -43,6 +44,9 @@ class ScenarioConfig:
             raise ConfigError(f"scenario.move_every_s must be > 0, got {self.move_every_s}")
         if self.brightness_jitter < 0 or self.contrast_jitter < 0:
             raise ConfigError("scenario brightness_jitter / contrast_jitter must be >= 0")
+        lo, hi = self.f0_scale_range
+        if not 0.5 <= lo <= hi <= 1.5:
+            raise ConfigError(f"scenario.f0_scale_range must satisfy 0.5 <= low <= high <= 1.5, got {self.f0_scale_range}")
         if self.robot_randomization < 0:
             raise ConfigError(f"scenario.robot_randomization must be >= 0, got {self.robot_randomization}")
 
@@ -51,18 +55,20 @@ class ScenarioConfig:
 class EnvConfig:
     """One env step = one control cycle: actuate, then the vision pipeline runs (vibration off).
 
-    Shape settings (``action_mode``, ``observation``, ``n_substeps``, ``scenario.moves``) are
-    static: they set the compiled functions. Every number (and the robot and camera they
+    Shape settings (``action_mode``, ``observation``, ``substep_s``, ``kick_slots``,
+    ``scenario.moves``) are static: they set the compiled functions. Every number (and the robot and camera they
     name) becomes the traced ``EnvParams`` (``favbot_rl.envs.params``): changing one does not
     recompile. The electrical budget is the robot's (``RobotConfig.electrical``).
     """
     robot: str = "favbot"                 # robot config name or YAML path
+    robot_pool: tuple[str, ...] = ()      # more robots; each episode draws one of robot + these ("ensemble": every configs/robot/ensemble/ robot; "NAME:SUBSTRATE": on another floor)
     camera: str = "default"               # camera config name or YAML path
     action_mode: ActionMode = "frequency"  # Discrete(100) | MultiDiscrete([100, 50]) | Discrete(5000) | Discrete(4)
     duration_s: float = 1.0               # actuation duration of the frequency-only action
     modes_table: str = "set1"             # action_mode "modes": the actuation table (configs/actuation/ or YAML)
     observation: Observation = "pixels"   # uint8 (30, 40) frame | float32 (4,) CNN probs | float32 (4,) bearing
-    n_substeps: int = 1                   # pose sub-steps per actuation (noise per sub-step)
+    substep_s: float = 5.0                # longest integration piece of a drive (results do not depend on it)
+    kick_slots: int = 12                  # heading kicks drawn per piece at most (tail mass: tests/physics)
     vision_s: float = 3.59                # vision pipeline time (paper: 3.59 +- 0.12 s)
     vision_std_s: float = 0.12
     success_radius_cm: float = 4.0        # robot centre within this of the star: reached
@@ -81,8 +87,10 @@ class EnvConfig:
         for name in ("vision_s", "success_radius_cm", "max_time_s"):
             if not getattr(self, name) > 0:
                 raise ConfigError(f"env.{name} must be > 0, got {getattr(self, name)!r}")
-        if self.n_substeps < 1:
-            raise ConfigError(f"env.n_substeps must be >= 1, got {self.n_substeps}")
+        if not 0.01 <= self.substep_s <= 60.0:
+            raise ConfigError(f"env.substep_s must be in [0.01, 60] s, got {self.substep_s!r}")
+        if not 1 <= self.kick_slots <= 256:
+            raise ConfigError(f"env.kick_slots must be an integer in 1..256, got {self.kick_slots!r}")
         if self.vision_std_s < 0:
             raise ConfigError(f"env.vision_std_s must be >= 0, got {self.vision_std_s}")
         check_action_duration(self.duration_s, "env.duration_s")
@@ -100,6 +108,27 @@ class EnvConfig:
         for d in dur.tolist():
             check_action_duration(round(d, 1), f"env.modes_table {self.modes_table!r} duration")
         return freq, dur
+
+    def pool_robots(self) -> tuple[str, ...]:
+        """``robot_pool`` with ``ensemble`` expanded to every ``configs/robot/ensemble/`` robot."""
+        out = []
+        for name in self.robot_pool:
+            if name == "ensemble":
+                found = sorted(f"ensemble/{p.stem}" for p in (CONFIG_ROOT / "robot" / "ensemble").glob("*.yaml"))
+                if not found:
+                    raise ConfigError("env.robot_pool 'ensemble': no robots in configs/robot/ensemble/")
+                out += found
+            else:
+                out.append(name)
+        return tuple(out)
+
+    def longest_drive_s(self) -> float:
+        """The longest actuation this env's actions can command."""
+        if self.action_mode == "frequency":
+            return self.duration_s
+        if self.action_mode == "modes":
+            return float(max(self.modes_arrays()[1]))
+        return DURATION_ACTION_MAX_S
 
     def replace(self, **kw) -> "EnvConfig":
         return dataclasses.replace(self, **kw)

@@ -16,6 +16,7 @@ from flax import struct
 
 from favbot_rl import camera
 from favbot_rl.actuation import ACTION_NVEC, decode_action
+from favbot_rl.config import ConfigError
 from favbot_rl.envs.brax_base import Env, State
 from favbot_rl.envs.config import OBS_VECTOR_SIZE, EnvConfig
 from favbot_rl.envs.params import EnvParams, EnvStatic
@@ -23,6 +24,13 @@ from favbot_rl.envs.scenario import Generator, make_generator
 from favbot_rl.physics import dynamics, energy, fastrng, model
 from favbot_rl.physics.params import RobotParams, load_robot
 from favbot_rl.vision import cnn_jax
+
+
+def _pool_robot(entry: str):
+    """A ``robot_pool`` entry: ``NAME`` or ``NAME:SUBSTRATE`` (that robot on another floor)."""
+    name, _, substrate = entry.partition(":")
+    robot = load_robot(name)
+    return robot.replace(name=f"{robot.name}:{substrate}", substrate=substrate) if substrate else robot
 
 
 @struct.dataclass
@@ -91,10 +99,14 @@ class FavbotEnv(Env):
     def __init__(self, cfg: EnvConfig = EnvConfig(), generator: Generator | None = None):
         self.cfg = cfg
         self.robot_cfg = load_robot(cfg.robot)
+        self.robot_cfgs = (self.robot_cfg,) + tuple(_pool_robot(r) for r in cfg.pool_robots())
+        if len({len(r.modes) for r in self.robot_cfgs}) > 1:
+            raise ConfigError(f"env.robot_pool: every robot needs the same number of modes; got "
+                              f"{ {r.name: len(r.modes) for r in self.robot_cfgs} }")
         self.cam_cfg = camera.load_camera(cfg.camera)
-        self.static = EnvStatic.from_config(cfg, self.robot_cfg, self.cam_cfg)
+        self.static = EnvStatic.from_config(cfg, self.robot_cfgs, self.cam_cfg)
         self.cam_static = self.static.camera
-        self.default_params = EnvParams.from_config(cfg, self.robot_cfg, self.cam_cfg)
+        self.default_params = EnvParams.from_config(cfg, self.robot_cfgs, self.cam_cfg)
         self.nominal = self.default_params.robot
         self.generator = generator or make_generator(self.static.moves)
         self.cnn_params = None
@@ -183,42 +195,61 @@ class FavbotEnv(Env):
         base = {"distance_cm": dist, "bearing_rad": camera.bearing(sim.pose, tgt), "time_s": sim.time,
                 "energy_j": sim.energy, "success": (dist < sim.params.success_radius_cm) &
                 (sim.time >= sim.move_times[-1]), "freq_khz": jnp.float32(0.0),
-                "duration_s": jnp.float32(0.0), "invalid_action": jnp.bool_(False),
+                "duration_s": jnp.float32(0.0), "invalid_action": jnp.bool_(False), "touched": jnp.bool_(False),
                 "reward/progress": jnp.float32(0.0), "reward/time": jnp.float32(0.0),
                 "reward/success": jnp.float32(0.0)}
         base.update(extra)
         return {k: jnp.asarray(v, jnp.float32) for k, v in base.items()}
 
+    def draws(self, sim: Sim) -> tuple[dynamics.Draws, jnp.ndarray, jnp.ndarray]:
+        """This step's random numbers: the drive's (``dynamics.Draws``), the idle speed
+        normal and the vision-time normal. A counter hash of (episode seed, step): the PRNG
+        is the bound on CPU, so no key is split in the hot path."""
+        n, k = self.static.pieces, self.static.kick_slots
+        cut = np.cumsum([n * dynamics.N_PIECE_NORMALS, n * k, n * dynamics.N_CONTACT_NORMALS, 1])
+        z = fastrng.normals(sim.seed, sim.steps, int(cut[-1]) + 1)
+        gaps = -jnp.log1p(-fastrng.uniforms(sim.seed, sim.steps, n * k, stream=1))
+        draws = dynamics.Draws(normals=z[:cut[0]].reshape(n, dynamics.N_PIECE_NORMALS),
+                               gaps=gaps.reshape(n, k), kicks=z[cut[0]:cut[1]].reshape(n, k),
+                               contacts=z[cut[1]:cut[2]].reshape(n, dynamics.N_CONTACT_NORMALS))
+        return draws, z[cut[2]], z[cut[3]]
+
     def transition(self, sim: Sim, action) -> Transition:
-        """Physics of one control cycle: actuate, then the vision pipeline runs."""
+        """Physics of one control cycle: drive, then the vision pipeline runs.
+
+        The robot reaches the star when its centre passes within ``success_radius_cm``
+        of it at any moment of the drive (``dynamics.first_hit`` on the drive's arcs):
+        an upright card stops it there, a floor star is driven over; the mission ends at
+        that moment. A moving star counts once it is at its last placement.
+        """
         prm = sim.params
         freq, dur, invalid = self.decode_action(action, prm)
-        n = self.static.n_substeps
-        # per-step noise from a counter hash of (episode seed, step): the PRNG is the bound
-        # on CPU, so no key is split in the hot path; the key only seeds the next episode
-        z = fastrng.normals(sim.seed, sim.steps, n * dynamics.N_NORMALS + 8)
-        normals = z[:n * dynamics.N_NORMALS].reshape(n, dynamics.N_NORMALS)
-        uniforms = fastrng.uniforms(sim.seed, sim.steps, n, stream=1)[:, None]
-        z_idle, z_vis = z[-8:-1], z[-1]
+        draws, z_idle, z_vis = self.draws(sim)
         key, k_next = jax.random.split(sim.key)
-        pose, ns, _ = dynamics.actuate_from_draws(sim.pose, sim.noise, freq, dur, sim.robot,
-                                                  normals, uniforms, sim.derived)
-        vision = jnp.maximum(0.0, prm.vision_s + prm.vision_std_s * z_vis)
-        ns = dynamics.advance_noise(ns, z_idle, vision, sim.robot)
-        used = energy.add_cycle_energy(sim.energy, freq, dur, vision, sim.robot)
-        new = sim.replace(pose=pose, noise=ns, time=sim.time + dur + vision, energy=used,
+        h, start = dynamics.drive_pieces(dur, self.static.substep_s, self.static.pieces)
+        star = self.target(sim)                       # the star this drive aims at
+        end, ns, _, path = dynamics.integrate(sim.pose, sim.noise, freq, h, start, sim.robot,
+                                              sim.derived, draws)
+        touched, t_hit, at_hit = dynamics.first_hit(path, star, prm.success_radius_cm)
+        success = touched & (sim.time >= sim.move_times[-1])
+        pose = jnp.where(touched & self.static.card, at_hit, end)
+        driven = jnp.where(success, t_hit, dur)
+        vision = jnp.where(success, 0.0, jnp.maximum(0.0, prm.vision_s + prm.vision_std_s * z_vis))
+        ns = dynamics.idle(ns, z_idle, vision, sim.robot)
+        used = energy.add_cycle_energy(sim.energy, freq, driven, vision, sim.robot)
+        new = sim.replace(pose=pose, noise=ns, time=sim.time + driven + vision, energy=used,
                           steps=sim.steps + 1, key=key)
         tgt = self.target(new)  # progress is measured to the star as it stands now
         before = jnp.linalg.norm(sim.pose[:2] - tgt[:2])
         after = jnp.linalg.norm(pose[:2] - tgt[:2])
-        success = (after < prm.success_radius_cm) & (new.time >= new.move_times[-1])
         r_prog = prm.reward_progress * (before - after)
-        r_time = -prm.reward_time * (dur + vision)
+        r_time = -prm.reward_time * (driven + vision)
         r_succ = prm.reward_success * success
         truncated = ((new.time >= prm.max_time_s) | (used >= sim.robot.power.battery_j)) & ~success
         metrics = self.metrics_of(new, freq_khz=freq, duration_s=dur, invalid_action=invalid,
-                                **{"reward/progress": r_prog, "reward/time": r_time,
-                                   "reward/success": r_succ})
+                                  success=success, touched=touched,
+                                  **{"reward/progress": r_prog, "reward/time": r_time,
+                                     "reward/success": r_succ})
         return Transition(new, metrics, r_prog + r_time + r_succ, success, truncated, k_next)
 
     # ----------------------------------------------------------------- brax API

@@ -10,6 +10,7 @@ numeric env field compiles once. Shape settings stay static on ``FavbotEnv``
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import jax
 import jax.numpy as jnp
@@ -29,6 +30,7 @@ class ScenarioParams:
     move_every_s: jnp.ndarray        # () simulated time between re-placements
     move_distance_cm: jnp.ndarray    # (2,) new star distance from the old one, low / high
     robot_randomization: jnp.ndarray  # () scale of the per-episode robot perturbation
+    f0_scale_range: jnp.ndarray      # (2,) every resonance x U(low, high) per episode
     brightness_jitter: jnp.ndarray   # () per-episode camera brightness offset, uniform +-
     contrast_jitter: jnp.ndarray     # () per-episode relative contrast change, uniform +-
 
@@ -40,14 +42,14 @@ class ScenarioParams:
         return cls(distance_cm=f32(cfg.distance_cm), bearing_rad=f32([rad(b) for b in cfg.bearing_deg]),
                    facing_jitter_rad=f32(rad(cfg.facing_jitter_deg)), move_every_s=f32(cfg.move_every_s),
                    move_distance_cm=f32(cfg.move_distance_cm),
-                   robot_randomization=f32(cfg.robot_randomization),
+                   robot_randomization=f32(cfg.robot_randomization), f0_scale_range=f32(cfg.f0_scale_range),
                    brightness_jitter=f32(cfg.brightness_jitter), contrast_jitter=f32(cfg.contrast_jitter))
 
 
 @struct.dataclass
 class EnvParams:
     """Traced numbers of one env (all float32; a pytree, vmappable)."""
-    robot: RobotParams               # the nominal robot, perturbed per episode
+    robots: RobotParams              # (R, ...) the nominal robots; each episode draws one, then perturbs it
     camera: CameraParams             # the nominal camera, brightness / contrast jittered per episode
     scenario: ScenarioParams
     duration_s: jnp.ndarray          # () the frequency-only action's actuation time
@@ -61,12 +63,18 @@ class EnvParams:
     modes_freq_khz: jnp.ndarray      # (4,) the modes action's frequencies (``modes_table``), ``Mode`` order
     modes_duration_s: jnp.ndarray    # (4,) and durations
 
+    @property
+    def robot(self) -> RobotParams:
+        """The first nominal robot (the env's ``robot``)."""
+        return jax.tree_util.tree_map(lambda x: x[0], self.robots)
+
     @classmethod
-    def from_config(cls, cfg: EnvConfig, robot: RobotConfig, camera: CameraConfig) -> "EnvParams":
+    def from_config(cls, cfg: EnvConfig, robots: tuple[RobotConfig, ...], camera: CameraConfig) -> "EnvParams":
         f32 = jnp.float32
         freq, dur = cfg.modes_arrays()
         cam = jax.tree_util.tree_map(f32, camera.params())
-        return cls(robot=robot.params(), camera=cam, scenario=ScenarioParams.from_config(cfg.scenario),
+        stacked = jax.tree_util.tree_map(lambda *x: jnp.stack(x), *(r.params() for r in robots))
+        return cls(robots=stacked, camera=cam, scenario=ScenarioParams.from_config(cfg.scenario),
                    duration_s=f32(cfg.duration_s), vision_s=f32(cfg.vision_s),
                    vision_std_s=f32(cfg.vision_std_s), success_radius_cm=f32(cfg.success_radius_cm),
                    max_time_s=f32(cfg.max_time_s), reward_progress=f32(cfg.reward_progress),
@@ -79,12 +87,22 @@ class EnvStatic:
     """Shape settings of an env (hashable): what its compiled functions depend on."""
     action_mode: str
     observation: str
-    n_substeps: int
+    substep_s: float     # longest piece of a drive
+    pieces: int          # pieces of the longest drive the actions command
+    kick_slots: int      # kicks drawn per piece at most
     moves: int
     camera: CameraStatic
     num_modes: int
+    num_robots: int      # nominal robots an episode draws from
+
+    @property
+    def card(self) -> bool:
+        """An upright card stops the robot that reaches it; a floor star is driven over."""
+        return self.camera.mode == "upright"
 
     @classmethod
-    def from_config(cls, cfg: EnvConfig, robot: RobotConfig, camera: CameraConfig) -> "EnvStatic":
-        return cls(action_mode=cfg.action_mode, observation=cfg.observation, n_substeps=cfg.n_substeps,
-                   moves=cfg.scenario.moves, camera=camera.static(), num_modes=len(robot.modes))
+    def from_config(cls, cfg: EnvConfig, robots: tuple[RobotConfig, ...], camera: CameraConfig) -> "EnvStatic":
+        pieces = max(1, math.ceil(cfg.longest_drive_s() / cfg.substep_s - 1e-6))
+        return cls(action_mode=cfg.action_mode, observation=cfg.observation, substep_s=cfg.substep_s,
+                   pieces=pieces, kick_slots=cfg.kick_slots, moves=cfg.scenario.moves,
+                   camera=camera.static(), num_modes=len(robots[0].modes), num_robots=len(robots))

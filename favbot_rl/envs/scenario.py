@@ -2,8 +2,8 @@
 
 A generator is any callable ``(key, params: EnvParams) -> Scenario``; the env takes one by
 injection, so tests and experiments can hand-build theirs (``fixed_scenario``). Its numbers
-come from the traced ``params`` (``params.scenario``, the nominal ``params.robot``); only
-the number of re-placements is static. The default, ``sample_scenario``,
+come from the traced ``params`` (``params.scenario``, the nominal ``params.robots``, one
+drawn per episode); only the number of re-placements is static. The default, ``sample_scenario``,
 follows the paper's setups: the star at a random distance and bearing (possibly out of the
 60 deg view, as in the first experiment), the card facing the robot, and for the moving
 target (Fig. 10c) ``moves`` re-placements every ``move_every_s`` simulated seconds.
@@ -61,7 +61,12 @@ def make_generator(moves: int = 0) -> Generator:
             targets.append(_place(u[4 + 3 * m:7 + 3 * m], prev[:2], 0.0, sp.move_distance_cm,
                                   (-jnp.pi, jnp.pi), sp.facing_jitter_rad))
         times = sp.move_every_s * jnp.arange(moves + 1, dtype=jnp.float32)
-        bot = dynamics.perturb(k_robot, params.robot, sp.robot_randomization)
+        k_pick, k_scale, k_robot = jax.random.split(k_robot, 3)
+        n = jax.tree_util.tree_leaves(params.robots)[0].shape[0]
+        nominal = jax.tree_util.tree_map(lambda x: x[jax.random.randint(k_pick, (), 0, n)], params.robots)
+        lo, hi = sp.f0_scale_range[0], sp.f0_scale_range[1]
+        nominal = nominal.replace(f0_scale=nominal.f0_scale * (lo + (hi - lo) * jax.random.uniform(k_scale)))
+        bot = dynamics.perturb(k_robot, nominal, sp.robot_randomization)
         return Scenario(pose=pose, targets=jnp.stack(targets), move_times=times, robot=bot)
     return sample_scenario
 

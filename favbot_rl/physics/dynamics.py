@@ -1,18 +1,37 @@
-"""Noise, per-episode perturbation and pose integration of an actuation (pure JAX).
+"""Noise, per-episode perturbation and the pose integration of a drive (pure JAX).
 
-An actuation of duration d at frequency f is integrated in ``n_sub`` sub-steps. In each,
-the twist is constant and the pose advances by the exact SE(2) exponential. The noise is
-a set of Ornstein-Uhlenbeck processes (exact discretisation, so the statistics do not
-depend on ``n_sub``): a lognormal speed multiplier and per-contact relative jitters of the
-resonances (local floor stiffness) and of static friction. Steep, high-Q modes near
-threshold turn those small jitters into large twist changes: the fragility of the 9-11
-kHz modes comes out of the physics, not a per-frequency rule. Heading diffuses, and
-jumps (small obstacles, Poisson per cm travelled); a tilted floor adds downhill drift
-while the robot vibrates. Every random number is drawn up front (``draw``) and consumed
-by deterministic ``actuate_from_draws``, which the numpy twin mirrors for parity tests.
+A drive holds one frequency for a while. Its result does not depend on how it is cut
+into pieces (``integrate``'s ``h``, the env's ``substep_s``): every process below is
+integrated exactly over any interval.
+
+* Contact conditions. Per-contact relative jitters of the resonances (local floor
+  stiffness) and of static friction are Ornstein-Uhlenbeck processes in time, sampled
+  exactly at the start of each actuation (``refresh`` over the time since the last one)
+  and held while it drives: the robot sits on one floor patch per actuation. With them
+  the twist is constant during a drive. Steep, near-threshold modes turn small jitters
+  into large twist changes: the fragility of the 9-11 kHz modes comes out of the physics.
+* Speed. The twist is scaled by m(t) = 1 + x(t), x an OU process (std ``speed_sigma``,
+  time constant ``speed_tau_s``). For a constant twist direction the path depends on m
+  only through the operational time A = integral of m dt, and (x(h), integral of x) is
+  jointly Gaussian given x(0): both are drawn exactly (``ou_with_integral``).
+* Heading kicks (small obstacles per cm travelled, and the bouncing of strongly driven
+  tips per second of bounce) are a Poisson process in operational time: exponential gaps
+  split the drive into exact SE(2) arcs of the constant twist, with the kick's rotation
+  between arcs. At most ``K`` kicks per piece are drawn (static); the tail mass beyond is
+  checked in tests/physics.
+* Heading diffusion is Brownian in distance travelled; its end value and, to first order,
+  its lateral displacement (the time integral of the heading deviation) are drawn jointly.
+* A tilted floor adds downhill drift while the robot vibrates.
+
+Every random number is drawn up front (``Draws``) and consumed by the deterministic
+``integrate``, which the numpy twin (``model_np``) mirrors for parity tests. The drive's
+path comes back as arcs (``Path``) so that the env can test where it passed
+(``first_hit``), not only where it ended.
 """
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import jax
 import jax.numpy as jnp
@@ -21,16 +40,38 @@ from flax import struct
 from favbot_rl.physics import model
 from favbot_rl.physics.params import RobotParams
 
-N_NORMALS = 9   # per sub-step: speed, f0 x3, mu x3, heading diffusion, kick size
-N_UNIFORMS = 1  # per sub-step: kick event
+N_PIECE_NORMALS = 4    # per piece: speed OU end, its integral, heading diffusion end, its integral
+N_CONTACT_NORMALS = 6  # per actuation start: resonance jitter x3, friction jitter x3
+#: kicks drawn per piece at most when the pieces are 1/30-s video frames (the sweep, replays)
+FRAME_KICK_SLOTS = 3
+_EPS = 1e-9
 
 
 @struct.dataclass
 class NoiseState:
-    """OU noise processes carried across sub-steps and actuations."""
-    speed: jnp.ndarray   # () log speed multiplier deviation
-    f0: jnp.ndarray      # (3,) relative resonance jitter per contact
-    mu: jnp.ndarray      # (3,) relative friction jitter per contact
+    """Noise processes carried across pieces and actuations."""
+    speed: jnp.ndarray   # () OU deviation x of the speed multiplier m = 1 + x
+    f0: jnp.ndarray      # (3,) relative resonance jitter per contact (held during a drive)
+    mu: jnp.ndarray      # (3,) relative friction jitter per contact (held during a drive)
+    since: jnp.ndarray   # () seconds since the contact jitters were last sampled
+
+
+class Draws(NamedTuple):
+    """The random numbers of ``P`` pieces with ``K`` kick slots each."""
+    normals: jnp.ndarray    # (P, N_PIECE_NORMALS) standard normals
+    gaps: jnp.ndarray       # (P, K) standard exponentials: gaps between kicks
+    kicks: jnp.ndarray      # (P, K) standard normals: kick sizes
+    contacts: jnp.ndarray   # (P, N_CONTACT_NORMALS) standard normals, used where a piece starts an actuation
+
+
+class Path(NamedTuple):
+    """A drive as ``M = P * (K + 1)`` arcs of constant twist, in order (unused arcs have length 0)."""
+    start: jnp.ndarray      # (M, 3) pose at each arc's start
+    length: jnp.ndarray     # (M,) operational duration of the arc (s)
+    t0: jnp.ndarray         # (M,) physical time of the arc's start, from the first piece's start
+    rate: jnp.ndarray       # (M,) physical seconds per operational second on the arc
+    twist: jnp.ndarray      # (M, 3) body twist [v_t, v_l, omega] of the arc
+    drift: jnp.ndarray      # (M, 2) world velocity added along the arc (diffusion, floor tilt), cm per op. s
 
 
 def init_noise(key: jax.Array, p: RobotParams) -> NoiseState:
@@ -41,19 +82,22 @@ def init_noise(key: jax.Array, p: RobotParams) -> NoiseState:
 def init_noise_from(z: jnp.ndarray, p: RobotParams) -> NoiseState:
     """The stationary noise state from 7 standard normals ``z``."""
     n = p.noise
-    return NoiseState(n.speed_sigma * z[0], n.f0_jitter_sigma * z[1:4], n.mu_jitter_sigma * z[4:7])
+    return NoiseState(n.speed_sigma * z[0], n.f0_jitter_sigma * z[1:4], n.mu_jitter_sigma * z[4:7],
+                      jnp.zeros((), z.dtype))
 
 
 def perturb(key: jax.Array, p: RobotParams, scale=1.0) -> RobotParams:
-    """Per-episode robot: resonance shifts, Q / gain spread, CoM shift, friction, floor tilt.
+    """Per-episode robot: manufacturing tolerances (bristle lengths, diameters and tilt,
+    centre of mass), resonance shifts, Q / gain spread, friction, floor tilt.
 
     The sigmas are the robot's own (``p.spread``); ``scale`` multiplies every one of them
     (0 = nominal robot); both may be traced.
     """
     k = p.num_modes
-    z = jax.random.normal(key, (4 + 3 * k + 2 + 2,))
+    z = jax.random.normal(key, (4 + 3 * k + 2 + 2 + 7,))
     zg, zm, zq, zgain = z[0], z[4:4 + k], z[4 + k:4 + 2 * k], z[4 + 2 * k:4 + 3 * k]
     zcom, ztilt, zmu = z[4 + 3 * k:6 + 3 * k], z[6 + 3 * k:8 + 3 * k], z[1]
+    zlen, zdia, zbt = z[8 + 3 * k:11 + 3 * k], z[11 + 3 * k:14 + 3 * k], z[2]
     s = jnp.asarray(scale, jnp.float32)
     sp = p.spread
     return p.replace(
@@ -63,6 +107,9 @@ def perturb(key: jax.Array, p: RobotParams, scale=1.0) -> RobotParams:
         com_cm=p.com_cm + s * sp.com_sigma_cm * zcom,
         mu_s=p.mu_s * jnp.exp(s * sp.mu_log_sigma * zmu),
         tilt_floor_rad=p.tilt_floor_rad + s * jnp.deg2rad(sp.tilt_sigma_deg) * ztilt,
+        length_m=p.length_m * (1.0 + s * sp.length_rel_sigma * zlen),
+        diameter_m=p.diameter_m * (1.0 + s * sp.diameter_rel_sigma * zdia),
+        tilt_rad=p.tilt_rad + s * jnp.deg2rad(sp.bristle_tilt_sigma_deg) * zbt,
     )
 
 
@@ -72,92 +119,198 @@ def ou_step(x, z, dt, tau, sigma):
     return a * x + sigma * jnp.sqrt(1.0 - a * a) * z
 
 
-def advance_noise(ns: NoiseState, z: jnp.ndarray, dt, p: RobotParams) -> NoiseState:
-    """Advance every OU process by ``dt`` using normals ``z[0:7]``."""
+def ou_with_integral(x, z0, z1, h, tau, sigma):
+    """Exact joint draw of an OU process's value after ``h`` and its integral over [0, h],
+    given ``x`` at 0 (standard normals ``z0``, ``z1``)."""
+    a = jnp.exp(-h / tau)
+    x_h = a * x + sigma * jnp.sqrt(jnp.maximum(1.0 - a * a, 0.0)) * z0
+    # E[I | x_h]: the mean x tau (1 - a) plus the regression on x_h's innovation, whose
+    # coefficient Cov(I, x_h) / Var(x_h) = tau (1 - a)^2 / (1 - a^2) = tau (1 - a) / (1 + a)
+    mean = x * tau * (1.0 - a) + tau * (1.0 - a) / (1.0 + a) * (x_h - a * x)
+    # Var(I | x_h) = sigma^2 tau^2 [(2 h / tau - 3 + 4 a - a^2) - (1 - a)^3 / (1 + a)]
+    var = sigma ** 2 * tau ** 2 * ((2.0 * h / tau - 3.0 + 4.0 * a - a * a) - (1.0 - a) ** 3 / (1.0 + a))
+    return x_h, mean + jnp.sqrt(jnp.maximum(var, 0.0)) * z1
+
+
+def refresh(ns: NoiseState, z: jnp.ndarray, p: RobotParams) -> NoiseState:
+    """Sample the contact jitters after ``ns.since`` seconds (exact OU), normals ``z`` (6,)."""
+    n, dt = p.noise, ns.since
+    return ns.replace(f0=ou_step(ns.f0, z[0:3], dt, n.speed_tau_s, n.f0_jitter_sigma),
+                      mu=ou_step(ns.mu, z[3:6], dt, n.speed_tau_s, n.mu_jitter_sigma),
+                      since=jnp.zeros_like(ns.since))
+
+
+def idle(ns: NoiseState, z, duration_s, p: RobotParams) -> NoiseState:
+    """Vibration off (the vision pipeline runs): the robot stays put, the speed process
+    evolves (normal ``z``), the contact jitters age."""
     n = p.noise
-    tau = n.speed_tau_s
-    return NoiseState(ou_step(ns.speed, z[0], dt, tau, n.speed_sigma),
-                      ou_step(ns.f0, z[1:4], dt, tau, n.f0_jitter_sigma),
-                      ou_step(ns.mu, z[4:7], dt, tau, n.mu_jitter_sigma))
+    dt = jnp.asarray(duration_s, p.mu_s.dtype)
+    return ns.replace(speed=ou_step(ns.speed, z, dt, n.speed_tau_s, n.speed_sigma), since=ns.since + dt)
+
+
+def arc_displacement(tw: jnp.ndarray, g):
+    """Body-frame displacement (x, y) after ``g`` seconds of the constant twist ``tw``."""
+    s = tw[..., 2] * g
+    a = jnp.sinc(s / jnp.pi)                        # sin(s) / s
+    b = 0.5 * s * jnp.sinc(s / (2.0 * jnp.pi)) ** 2  # (1 - cos s) / s
+    return g * (a * tw[..., 0] - b * tw[..., 1]), g * (b * tw[..., 0] + a * tw[..., 1])
 
 
 def se2_step(pose: jnp.ndarray, tw: jnp.ndarray, dt) -> jnp.ndarray:
     """Exact SE(2) integration of a constant body twist ``[v_t, v_l, omega]`` over ``dt``."""
-    x, y, th = pose[0], pose[1], pose[2]
-    s = tw[2] * dt
-    a = jnp.sinc(s / jnp.pi)                        # sin(s) / s
-    b = 0.5 * s * jnp.sinc(s / (2.0 * jnp.pi)) ** 2  # (1 - cos s) / s
-    dx_b = dt * (a * tw[0] - b * tw[1])
-    dy_b = dt * (b * tw[0] + a * tw[1])
-    c, sn = jnp.cos(th), jnp.sin(th)
-    return jnp.stack([x + c * dx_b - sn * dy_b, y + sn * dx_b + c * dy_b, th + s])
+    dx_b, dy_b = arc_displacement(tw, dt)
+    c, sn = jnp.cos(pose[..., 2]), jnp.sin(pose[..., 2])
+    return jnp.stack([pose[..., 0] + c * dx_b - sn * dy_b, pose[..., 1] + sn * dx_b + c * dy_b,
+                      pose[..., 2] + tw[..., 2] * dt], axis=-1)
 
 
-def draw(key: jax.Array, n_sub: int) -> tuple[jnp.ndarray, jnp.ndarray]:
-    """All random numbers one actuation of ``n_sub`` sub-steps consumes."""
-    kn, ku = jax.random.split(key)
-    return jax.random.normal(kn, (n_sub, N_NORMALS)), jax.random.uniform(ku, (n_sub, N_UNIFORMS))
-
-
-def substep(pose, ns: NoiseState, freq_khz, dt, p: RobotParams, d: model.Derived, normals, uniforms):
-    """One sub-step: advance the noise, integrate the noisy twist. Returns pose, state, twist."""
-    ns = advance_noise(ns, normals, dt, p)
-    mult = jnp.exp(ns.speed - 0.5 * p.noise.speed_sigma ** 2)
-    tw, bounce = model.twist_and_bounce(freq_khz, p, d, f0_jitter=ns.f0, mu_jitter=ns.mu)
-    tw = tw * mult
+def _piece(pose, x, tw, bounce, h, p: RobotParams, zn, gaps, kicks):
+    """One piece of ``h`` seconds at the constant twist ``tw``: the pose and speed state at
+    its end, and its ``K + 1`` arcs (start poses, operational lengths), the physical seconds
+    per operational second, and the drift velocity spread along it."""
+    n = p.noise
+    x_h, integral = ou_with_integral(x, zn[0], zn[1], h, n.speed_tau_s, n.speed_sigma)
+    op = jnp.maximum(h + integral, 0.0)                    # operational duration, integral of m dt
     speed = jnp.sqrt(tw[0] ** 2 + tw[1] ** 2)
-    new = se2_step(pose, tw, dt)
+    # KICKS: a Poisson process in operational time, rate per cm travelled + per unit of bounce
+    lam = n.kick_rate_per_cm * speed + n.bounce_kick_rate * bounce
+    times = jnp.cumsum(gaps) / jnp.maximum(lam, _EPS)
+    active = times < op
+    u = jnp.concatenate([jnp.zeros((1,), op.dtype), jnp.minimum(times, op)])   # (K + 1,) arc starts
+    g = jnp.concatenate([u[1:], op[None]]) - u
+    kappa = jnp.where(active, n.kick_sigma_rad * kicks, 0.0)
+    turned = jnp.concatenate([jnp.zeros((1,), op.dtype), jnp.cumsum(kappa)])
+    th = pose[2] + tw[2] * u + turned                       # heading at each arc's start
+    dx_b, dy_b = arc_displacement(tw, g)
+    c, sn = jnp.cos(th), jnp.sin(th)
+    steps = jnp.stack([c * dx_b - sn * dy_b, sn * dx_b + c * dy_b], -1)       # (K + 1, 2)
+    xy = pose[:2] + jnp.concatenate([jnp.zeros((1, 2), op.dtype), jnp.cumsum(steps, 0)[:-1]], 0)
+    th_end = pose[2] + tw[2] * op + turned[-1]
+    # HEADING DIFFUSION: Brownian per cm; its end value and, to first order, the lateral
+    # displacement it causes (speed x its time integral), drawn jointly
+    du = n.heading_diffusion * speed                        # rad^2 per operational second
+    w_end = jnp.sqrt(du * op) * zn[2]
+    lateral = speed * (0.5 * op * w_end + jnp.sqrt(du * op ** 3 / 12.0) * zn[3])
+    th_mid = 0.5 * (pose[2] + th_end)
+    # FLOOR TILT: downhill drift while vibrating (physical time)
     activity = speed / (speed + 0.5)
-    drift = p.tilt_drift * p.tilt_floor_rad * activity * dt
-    dist = speed * dt
-    hazard = p.noise.kick_rate_per_cm * dist + p.noise.bounce_kick_rate * bounce * dt
-    kick = (uniforms[0] < -jnp.expm1(-hazard)).astype(hazard.dtype)
-    dth = jnp.sqrt(p.noise.heading_diffusion * dist) * normals[7] + kick * p.noise.kick_sigma_rad * normals[8]
-    new = new + jnp.stack([drift[0], drift[1], dth])
-    return new, ns, tw
+    shift = lateral * jnp.stack([-jnp.sin(th_mid), jnp.cos(th_mid)]) \
+        + p.tilt_drift * p.tilt_floor_rad * activity * h
+    safe = jnp.maximum(op, _EPS)
+    frac = u / safe                                         # spread diffusion and drift along the piece
+    starts = jnp.concatenate([xy + frac[:, None] * shift, (th + frac * w_end)[:, None]], axis=1)
+    end = jnp.concatenate([xy[-1] + steps[-1] + shift, (th_end + w_end)[None]])
+    rate = jnp.where(op > _EPS, h / safe, 1.0)
+    drift = jnp.broadcast_to(shift / safe, (u.shape[0], 2))
+    return end, x_h, starts, g, rate, drift, (u + 0.0) * rate
 
 
-def integrate(pose, ns: NoiseState, freq_khz, dt, p: RobotParams, d: model.Derived, normals, uniforms):
-    """The one integrator: ``T`` sub-steps (``normals`` (T, N_NORMALS), ``uniforms``
-    (T, N_UNIFORMS)) at drive ``freq_khz`` for ``dt`` each (scalars or (T,) arrays).
+def integrate(pose, ns: NoiseState, freq_khz, h, start, p: RobotParams, d: model.Derived, draws: Draws):
+    """The one integrator: ``P`` pieces, piece ``i`` at ``freq_khz[i]`` for ``h[i]`` seconds;
+    where ``start[i]``, a new actuation begins and the contact jitters are sampled.
 
-    Returns the final pose and noise state, and per sub-step poses (T, 3) and twists (T, 3).
-    The env, the characterisation sweep and the command-log replay all drive the robot here.
+    The env drives one actuation cut into pieces of at most ``substep_s``; the
+    characterisation sweep one actuation cut into video frames; a command-log replay its
+    actuations frame by frame. Returns the final pose and noise state, the pose after every
+    piece (P, 3) and the ``Path``.
     """
-    n_sub = normals.shape[0]
     dtype = p.mu_s.dtype
-    freq = jnp.broadcast_to(jnp.asarray(freq_khz, dtype), (n_sub,))
-    dts = jnp.broadcast_to(jnp.asarray(dt, dtype), (n_sub,))
+    n_pieces = draws.normals.shape[0]
+    freq = jnp.broadcast_to(jnp.asarray(freq_khz, dtype), (n_pieces,))
+    hs = jnp.broadcast_to(jnp.asarray(h, dtype), (n_pieces,))
+    starts = jnp.broadcast_to(jnp.asarray(start, bool), (n_pieces,))
 
     def body(carry, xs):
-        pose, ns = carry
-        f, h, zn, zu = xs
-        pose, ns, tw = substep(pose, ns, f, h, p, d, zn, zu)
-        return (pose, ns), (pose, tw)
-    (pose, ns), (poses, tws) = jax.lax.scan(body, (pose, ns), (freq, dts, normals, uniforms))
-    return pose, ns, poses, tws
+        pose, ns, t = carry
+        f, dt, new, zn, gaps, kicks, zc = xs
+        ns = jax.lax.cond(new, lambda s: refresh(s, zc, p), lambda s: s, ns)
+        tw, bounce = model.twist_and_bounce(f, p, d, f0_jitter=ns.f0, mu_jitter=ns.mu)
+        end, x_h, arc_start, g, rate, drift, t_arc = _piece(pose, ns.speed, tw, bounce, dt, p, zn, gaps, kicks)
+        ns = ns.replace(speed=x_h, since=ns.since + dt)
+        arcs = Path(start=arc_start, length=g, t0=t + t_arc, rate=jnp.broadcast_to(rate, g.shape),
+                    twist=jnp.broadcast_to(tw, (g.shape[0], 3)), drift=drift)
+        return (end, ns, t + dt), (end, arcs)
+
+    xs = (freq, hs, starts, draws.normals, draws.gaps, draws.kicks, draws.contacts)
+    (pose, ns, _), (poses, arcs) = jax.lax.scan(body, (pose, ns, jnp.zeros((), dtype)), xs)
+    path = jax.tree_util.tree_map(lambda a: a.reshape((-1,) + a.shape[2:]), arcs)
+    return pose, ns, poses, path
 
 
-def actuate_from_draws(pose, ns: NoiseState, freq_khz, duration_s, p: RobotParams, normals, uniforms,
-                       d: model.Derived | None = None):
-    """Deterministic actuation given its draws (n_sub, ...). Returns pose, noise state, mean twist."""
+def drive_pieces(duration_s, substep_s: float, n_pieces: int):
+    """Piece lengths (n_pieces,) of one drive: ``ceil(duration / substep_s)`` equal pieces
+    (at most ``n_pieces``), the rest 0; and which piece starts the actuation."""
+    dur = jnp.asarray(duration_s, jnp.float32)
+    used = jnp.clip(jnp.ceil(dur / substep_s - 1e-6), 1, n_pieces)
+    i = jnp.arange(n_pieces)
+    return jnp.where(i < used, dur / used, 0.0), i == 0
+
+
+def draw(key: jax.Array, n_pieces: int, kicks: int) -> Draws:
+    """All random numbers of ``n_pieces`` pieces with ``kicks`` kick slots each (threefry)."""
+    kn, kg, kk, kc = jax.random.split(key, 4)
+    return Draws(normals=jax.random.normal(kn, (n_pieces, N_PIECE_NORMALS)),
+                 gaps=jax.random.exponential(kg, (n_pieces, kicks)),
+                 kicks=jax.random.normal(kk, (n_pieces, kicks)),
+                 contacts=jax.random.normal(kc, (n_pieces, N_CONTACT_NORMALS)))
+
+
+def actuate(key, pose, ns: NoiseState, freq_khz, duration_s, p: RobotParams, *, substep_s: float = 5.0,
+            n_pieces: int = 1, kicks: int = 12, d: model.Derived | None = None):
+    """Drive at ``freq_khz`` for ``duration_s`` (one actuation): new pose (3,), noise state, path."""
     d = model.derive(p) if d is None else d
-    n_sub = normals.shape[0]
-    dt = jnp.asarray(duration_s, p.mu_s.dtype) / n_sub
-    pose, ns, _, tws = integrate(pose, ns, freq_khz, dt, p, d, normals, uniforms)
-    return pose, ns, jnp.mean(tws, axis=0)
+    h, start = drive_pieces(duration_s, substep_s, n_pieces)
+    pose, ns, _, path = integrate(pose, ns, freq_khz, h, start, p, d, draw(key, n_pieces, kicks))
+    return pose, ns, path
 
 
-def actuate(key, pose, ns: NoiseState, freq_khz, duration_s, p: RobotParams, n_sub: int = 4,
-            d: model.Derived | None = None):
-    """Drive at ``freq_khz`` for ``duration_s``: new pose (3,), noise state, mean twist (3,).
+# ---------------------------------------------------------------- WHERE THE DRIVE PASSED
 
-    ``d`` (``model.derive(p)``) may be passed to skip recomputing per-episode quantities.
-    """
-    normals, uniforms = draw(key, n_sub)
-    return actuate_from_draws(pose, ns, freq_khz, duration_s, p, normals, uniforms, d)
+def _arc_entry(start, tw, g, point, radius):
+    """Earliest operational time u in [0, g] at which the arc from ``start`` with twist
+    ``tw`` is within ``radius`` of ``point`` (analytic: a line or a circle), and whether
+    there is one."""
+    q = start[:2] - point
+    inside0 = jnp.sum(q * q) <= radius ** 2
+    c, s = jnp.cos(start[2]), jnp.sin(start[2])
+    wx, wy = c * tw[0] - s * tw[1], s * tw[0] + c * tw[1]        # world velocity at the start
+    omega = tw[2]
+    # line: |q + u w|^2 = r^2
+    ww = wx * wx + wy * wy
+    qw = q[0] * wx + q[1] * wy
+    disc = qw * qw - ww * (jnp.sum(q * q) - radius ** 2)
+    u_line = (-qw - jnp.sqrt(jnp.maximum(disc, 0.0))) / jnp.maximum(ww, _EPS)
+    hit_line = (disc >= 0.0) & (ww > _EPS) & (u_line >= 0.0) & (u_line <= g)
+    # circle: centre c0 = start + R(theta) (-v_l, v_t) / omega, radius rho = |v| / |omega|
+    om = jnp.where(jnp.abs(omega) > _EPS, omega, _EPS)
+    cx, cy = start[0] - wy / om, start[1] + wx / om
+    rho = jnp.sqrt(ww) / jnp.abs(om)
+    dx, dy = cx - point[0], cy - point[1]
+    dist = jnp.sqrt(dx * dx + dy * dy)
+    cos_lim = (radius ** 2 - dist ** 2 - rho ** 2) / jnp.maximum(2.0 * dist * rho, _EPS)
+    a_c = jnp.arccos(jnp.clip(cos_lim, -1.0, 1.0))
+    alpha0 = jnp.arctan2(start[1] - cy, start[0] - cx)
+    beta = jnp.arctan2(dy, dx)
+    gam = jnp.mod(alpha0 - beta, 2.0 * jnp.pi)
+    two_pi = 2.0 * jnp.pi
+    up = jnp.where(gam < a_c, a_c - gam, jnp.where(gam > two_pi - a_c, two_pi + a_c - gam, 0.0))
+    down = jnp.where(gam < a_c, gam + a_c, jnp.where(gam > two_pi - a_c, gam - (two_pi - a_c), 0.0))
+    u_circ = jnp.where(omega > 0, up, down) / jnp.abs(om)
+    hit_circ = (cos_lim > -1.0) & (u_circ <= g)
+    straight = jnp.abs(omega) * g < 0.05
+    u = jnp.where(inside0, 0.0, jnp.where(straight, u_line, u_circ))
+    hit = (g > 0.0) & (inside0 | jnp.where(straight, hit_line, hit_circ))
+    return hit, jnp.clip(u, 0.0, g)
 
 
-def idle(key, ns: NoiseState, duration_s, p: RobotParams) -> NoiseState:
-    """Vibration off (the vision pipeline runs): the robot stays put, the noise evolves."""
-    return advance_noise(ns, jax.random.normal(key, (7,)), jnp.asarray(duration_s, p.mu_s.dtype), p)
+def first_hit(path: Path, point, radius):
+    """Where a drive first came within ``radius`` of ``point`` (x, y): ``(hit, t, pose)`` with
+    ``t`` the physical time from the drive's start and ``pose`` the robot's pose there."""
+    # the drift moves the arc's end; close enough to test the arc itself, shifted linearly
+    hit, u = jax.vmap(_arc_entry, in_axes=(0, 0, 0, None, None))(path.start, path.twist, path.length,
+                                                                 jnp.asarray(point)[:2], radius)
+    t = jnp.where(hit, path.t0 + u * path.rate, jnp.inf)
+    k = jnp.argmin(t)
+    pose = se2_step(path.start[k], path.twist[k], u[k])
+    pose = pose.at[:2].add(path.drift[k] * u[k])
+    return jnp.any(hit), jnp.where(jnp.any(hit), t[k], 0.0), pose

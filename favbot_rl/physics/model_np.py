@@ -87,15 +87,18 @@ def twist_table(p) -> np.ndarray:
     return np.stack([twist(f, p) for f in range(1, 101)])
 
 
+def arc_displacement(tw, g):
+    s = tw[2] * g
+    a = np.sinc(s / np.pi)
+    b = 0.5 * s * np.sinc(s / (2.0 * np.pi)) ** 2
+    return g * (a * tw[0] - b * tw[1]), g * (b * tw[0] + a * tw[1])
+
+
 def se2_step(pose, tw, dt) -> np.ndarray:
+    dx, dy = arc_displacement(tw, dt)
     x, y, th = pose
-    s = tw[2] * dt
-    if abs(s) < 1e-9:
-        a, b = 1.0, 0.5 * s
-    else:
-        a, b = np.sin(s) / s, (1.0 - np.cos(s)) / s
-    dx, dy = dt * (a * tw[0] - b * tw[1]), dt * (b * tw[0] + a * tw[1])
-    return np.array([x + np.cos(th) * dx - np.sin(th) * dy, y + np.sin(th) * dx + np.cos(th) * dy, th + s])
+    return np.array([x + np.cos(th) * dx - np.sin(th) * dy, y + np.sin(th) * dx + np.cos(th) * dy,
+                     th + tw[2] * dt])
 
 
 def _ou(x, z, dt, tau, sigma):
@@ -103,26 +106,47 @@ def _ou(x, z, dt, tau, sigma):
     return a * x + sigma * np.sqrt(1.0 - a * a) * z
 
 
-def actuate_from_draws(pose, noise_state, freq_khz, duration_s, p, normals, uniforms):
-    """Mirror of ``dynamics.actuate_from_draws``; ``noise_state`` = (speed, f0 (3,), mu (3,))."""
+def ou_with_integral(x, z0, z1, h, tau, sigma):
+    a = np.exp(-h / tau)
+    x_h = a * x + sigma * np.sqrt(max(1.0 - a * a, 0.0)) * z0
+    mean = x * tau * (1.0 - a) + tau * (1.0 - a) / (1.0 + a) * (x_h - a * x)
+    var = sigma ** 2 * tau ** 2 * ((2.0 * h / tau - 3.0 + 4.0 * a - a * a) - (1.0 - a) ** 3 / (1.0 + a))
+    return x_h, mean + np.sqrt(max(var, 0.0)) * z1
+
+
+def integrate(pose, noise, freq_khz, h, start, p, normals, gaps, kicks, contacts):
+    """Mirror of ``dynamics.integrate`` (poses only). ``noise`` = (speed, f0 (3,), mu (3,),
+    since); arrays as ``dynamics.Draws``, one row per piece. Returns pose, noise, poses."""
     n = p.noise
-    speed_x, f0_x, mu_x = noise_state
+    speed_x, f0_x, mu_x, since = noise
     pose = np.asarray(pose, np.float64)
-    dt = duration_s / normals.shape[0]
-    tws = []
-    for z, u in zip(np.asarray(normals, np.float64), np.asarray(uniforms, np.float64)):
-        speed_x = _ou(speed_x, z[0], dt, n.speed_tau_s, n.speed_sigma)
-        f0_x = _ou(f0_x, z[1:4], dt, n.speed_tau_s, n.f0_jitter_sigma)
-        mu_x = _ou(mu_x, z[4:7], dt, n.speed_tau_s, n.mu_jitter_sigma)
-        tw, bounce = twist_and_bounce(freq_khz, p, f0_x, mu_x)
-        tw = tw * np.exp(speed_x - 0.5 * n.speed_sigma ** 2)
+    out = []
+    for i in range(len(normals)):
+        zn, zg, zk, zc = (np.asarray(a[i], np.float64) for a in (normals, gaps, kicks, contacts))
+        if start[i]:
+            f0_x = _ou(f0_x, zc[0:3], since, n.speed_tau_s, n.f0_jitter_sigma)
+            mu_x = _ou(mu_x, zc[3:6], since, n.speed_tau_s, n.mu_jitter_sigma)
+            since = 0.0
+        tw, bounce = twist_and_bounce(freq_khz[i], p, f0_x, mu_x)
+        speed_x, integral = ou_with_integral(speed_x, zn[0], zn[1], h[i], n.speed_tau_s, n.speed_sigma)
+        op = max(h[i] + integral, 0.0)
         speed = np.hypot(tw[0], tw[1])
-        new = se2_step(pose, tw, dt)
-        drift = p.tilt_drift * p.tilt_floor_rad * speed / (speed + 0.5) * dt
-        dist = speed * dt
-        hazard = n.kick_rate_per_cm * dist + n.bounce_kick_rate * bounce * dt
-        kick = float(u[0] < -np.expm1(-hazard))
-        dth = np.sqrt(n.heading_diffusion * dist) * z[7] + kick * n.kick_sigma_rad * z[8]
-        pose = new + np.array([drift[0], drift[1], dth])
-        tws.append(tw)
-    return pose, (speed_x, f0_x, mu_x), np.mean(tws, axis=0)
+        lam = n.kick_rate_per_cm * speed + n.bounce_kick_rate * bounce
+        th0 = pose[2]
+        x, y, th, u = pose[0], pose[1], pose[2], 0.0
+        for gap, size in zip(np.cumsum(zg) / max(lam, 1e-9), zk):   # arcs between kicks
+            if gap >= op:
+                break
+            x, y, th = se2_step((x, y, th), tw, gap - u)
+            th, u = th + n.kick_sigma_rad * size, gap
+        x, y, th = se2_step((x, y, th), tw, op - u)
+        du = n.heading_diffusion * speed
+        w_end = np.sqrt(du * op) * zn[2]
+        lateral = speed * (0.5 * op * w_end + np.sqrt(du * op ** 3 / 12.0) * zn[3])
+        th_mid = 0.5 * (th0 + th)
+        drift = p.tilt_drift * p.tilt_floor_rad * speed / (speed + 0.5) * h[i]
+        pose = np.array([x - lateral * np.sin(th_mid) + drift[0], y + lateral * np.cos(th_mid) + drift[1],
+                         th + w_end])
+        since += h[i]
+        out.append(pose)
+    return pose, (speed_x, f0_x, mu_x, since), np.array(out)

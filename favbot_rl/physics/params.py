@@ -80,20 +80,28 @@ class ModeConfig:
 
 @dataclasses.dataclass(frozen=True)
 class NoiseConfig:
-    """Per-actuation noise (sub-step level) and per-episode randomisation scales."""
-    # per episode (``perturb``)
-    f0_global_sigma: float = 0.001   # common relative resonance shift
-    f0_mode_sigma: float = 0.001     # per-mode relative resonance shift
-    q_log_sigma: float = 0.03        # lognormal spread of Q
-    gain_log_sigma: float = 0.03     # lognormal spread of modal gains
-    com_sigma_mm: float = 0.02       # centre-of-mass shift (feeds contact loads)
-    mu_log_sigma: float = 0.03       # lognormal spread of static friction
+    """Per-episode randomisation (``dynamics.perturb``) and the processes of a drive.
+
+    The per-episode part is the robot's manufacturing tolerance and the floor: bristles cut
+    and bent by hand (length, diameter, tilt), a centre of mass known to about half a
+    millimetre, the modal spread this leaves (Q, gain, resonance), friction, floor tilt.
+    """
+    # per episode (``perturb``): tolerances
+    length_rel_sigma: float = 0.005  # bristle free length (12 mm: 60 um), relative
+    diameter_rel_sigma: float = 0.005  # wire diameter, relative (commercial wire tolerance)
+    bristle_tilt_sigma_deg: float = 1.0  # bristle tilt from vertical
+    com_sigma_mm: float = 0.5        # centre-of-mass shift (feeds contact loads)
+    f0_global_sigma: float = 0.003   # common relative resonance shift (glue, contact)
+    f0_mode_sigma: float = 0.003     # per-mode relative resonance shift
+    q_log_sigma: float = 0.10        # lognormal spread of Q
+    gain_log_sigma: float = 0.05     # lognormal spread of modal gains
+    mu_log_sigma: float = 0.10       # lognormal spread of static friction
     tilt_sigma_deg: float = 0.3      # floor tilt: gravity drift while vibrating
-    # per sub-step (``actuate``)
-    f0_jitter_sigma: float = 0.001   # local contact-stiffness jitter of every f0
-    mu_jitter_sigma: float = 0.015   # local friction jitter
-    speed_sigma: float = 0.06        # OU speed multiplier, stationary std
-    speed_tau_s: float = 0.5         # OU correlation time
+    # the processes of a drive (``dynamics.integrate``)
+    f0_jitter_sigma: float = 0.001   # local contact-stiffness jitter of every f0, per actuation
+    mu_jitter_sigma: float = 0.015   # local friction jitter, per actuation
+    speed_sigma: float = 0.06        # OU speed multiplier 1 + x, stationary std of x
+    speed_tau_s: float = 0.5         # OU correlation time (also of the contact jitters)
     heading_diffusion: float = 1e-4  # rad^2 per cm travelled
     kick_rate_per_cm: float = 0.01   # heading jumps per cm travelled (small obstacles)
     kick_sigma_rad: float = 0.08     # size of a heading jump
@@ -102,9 +110,12 @@ class NoiseConfig:
     def __post_init__(self):
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
-            if not (math.isfinite(v) and v >= 0):
-                raise cfgio.ConfigError(f"noise.{f.name} must be >= 0, got {v!r}")
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise cfgio.ConfigError(f"noise.{f.name} must be a finite number >= 0, got {v!r}")
         _positive("noise.speed_tau_s", self.speed_tau_s)
+        if self.speed_sigma > 0.3:
+            raise cfgio.ConfigError(f"noise.speed_sigma must be <= 0.3 (the multiplier 1 + x stays "
+                                    f"positive), got {self.speed_sigma!r}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -213,6 +224,9 @@ class SpreadParams:
     com_sigma_cm: jnp.ndarray
     mu_log_sigma: jnp.ndarray
     tilt_sigma_deg: jnp.ndarray
+    length_rel_sigma: jnp.ndarray
+    diameter_rel_sigma: jnp.ndarray
+    bristle_tilt_sigma_deg: jnp.ndarray
 
     @classmethod
     def from_config(cls, n: NoiseConfig) -> "SpreadParams":
@@ -220,7 +234,9 @@ class SpreadParams:
         return cls(f0_global_sigma=f32(n.f0_global_sigma), f0_mode_sigma=f32(n.f0_mode_sigma),
                    q_log_sigma=f32(n.q_log_sigma), gain_log_sigma=f32(n.gain_log_sigma),
                    com_sigma_cm=f32(n.com_sigma_mm / 10.0), mu_log_sigma=f32(n.mu_log_sigma),
-                   tilt_sigma_deg=f32(n.tilt_sigma_deg))
+                   tilt_sigma_deg=f32(n.tilt_sigma_deg), length_rel_sigma=f32(n.length_rel_sigma),
+                   diameter_rel_sigma=f32(n.diameter_rel_sigma),
+                   bristle_tilt_sigma_deg=f32(n.bristle_tilt_sigma_deg))
 
 
 @struct.dataclass

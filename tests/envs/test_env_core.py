@@ -1,11 +1,14 @@
 """The brax environment: control cycle, reward, termination, fresh auto-reset, determinism."""
 
+import dataclasses
+
 import chex
 import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
 
+from favbot_rl import camera
 from favbot_rl import config as cfgio
 from favbot_rl.envs.config import EnvConfig, ScenarioConfig
 from favbot_rl.envs.core import FavbotEnv
@@ -92,7 +95,7 @@ def test_step_compiles_once_per_shape(env):
 
 #: an env config that differs from the default in numbers only (and a robot of another budget)
 NUMBERS = dict(vision_s=1.0, vision_std_s=0.0, reward_time=0.5, reward_progress=2.0, success_radius_cm=6.0,
-               max_time_s=100.0, duration_s=2.0, scenario=ScenarioConfig(distance_cm=(5.0, 6.0)))
+               max_time_s=100.0, duration_s=2.0, scenario=ScenarioConfig(distance_cm=(25.0, 26.0)))
 
 
 def test_numeric_env_fields_are_traced_and_compile_once(env, tmp_path):
@@ -113,7 +116,7 @@ def test_numeric_env_fields_are_traced_and_compile_once(env, tmp_path):
     assert float(b.metrics["reward/time"]) == pytest.approx(-1.5)
     assert float(b.metrics["energy_j"]) > 2.0 * 3.0
     d0 = np.linalg.norm(np.asarray(b.pipeline_state.targets[0, :2]))
-    assert 5.0 <= d0 <= 6.0
+    assert 25.0 <= d0 <= 26.0
 
 
 def test_a_batch_mixes_env_params(env):
@@ -151,6 +154,32 @@ def test_reaching_the_star_terminates_with_bonus(env):
     assert float(state.done) == 1.0 and float(state.metrics["success"]) == 1.0
     assert float(state.metrics["reward/success"]) == close.cfg.reward_success
     assert float(state.info["truncation"]) == 0.0
+
+
+@pytest.mark.parametrize("mode", ["upright", "floor"])
+def test_a_drive_through_the_star_reaches_it(env, tmp_path, mode):
+    """Success is tested along the whole drive: 5 kHz for 5 s passes a star 10 cm ahead (the
+    robot would end ~17 cm on). An upright card stops the robot at the success radius; a
+    floor star is driven over. The mission ends when the radius is entered: no vision pause."""
+    cfgio.save(dataclasses.replace(camera.load_camera("default"), mode=mode), tmp_path / "cam.yaml")
+    gen = fixed_scenario([0.0, 0.0, 0.0], [10.0, 0.0, np.pi], env.nominal)
+    e = FavbotEnv(EnvConfig(action_mode="duration", camera=str(tmp_path / "cam.yaml")), generator=gen)
+    s0 = e.reset(jax.random.PRNGKey(1))
+    s1 = jax.jit(e.step)(s0, jnp.array([4, 49], jnp.int32))       # 5 kHz for 5.0 s
+    assert float(s1.metrics["success"]) == 1.0 and float(s1.done) == 1.0
+    assert float(s1.metrics["touched"]) == 1.0
+    t = float(s1.metrics["time_s"])
+    assert 0.5 < t < 5.0                                            # inside the drive, no vision
+    dist = float(s1.metrics["distance_cm"])
+    if mode == "upright":
+        assert dist == pytest.approx(e.cfg.success_radius_cm, abs=0.3)
+    else:
+        assert float(s1.pipeline_state.pose[0]) > 12.0                 # drove on over it
+    # the same drive, but checked only at its end, would have missed: it ends past the radius
+    far = FavbotEnv(EnvConfig(action_mode="duration"), generator=fixed_scenario(
+        [0.0, 0.0, 0.0], [60.0, 0.0, np.pi], env.nominal))
+    end = jax.jit(far.step)(far.reset(jax.random.PRNGKey(1)), jnp.array([4, 49], jnp.int32))
+    assert float(end.pipeline_state.pose[0]) > 10.0 + e.cfg.success_radius_cm
 
 
 def test_mission_time_limit_truncates(env):

@@ -80,25 +80,98 @@ def test_numpy_twin_parity(params):
     np.testing.assert_allclose(np.asarray(model.twist_table(params)), np_tab, rtol=1e-4, atol=1e-4)
 
 
-def test_numpy_twin_parity_noisy_actuation(params):
-    key = jax.random.PRNGKey(3)
-    p = dynamics.perturb(key, params, 3.0)
-    ns = dynamics.init_noise(jax.random.PRNGKey(4), p)
-    normals, uniforms = dynamics.draw(jax.random.PRNGKey(5), 8)
+def test_numpy_twin_parity_noisy_drive(params):
+    """The integrator (OU speed with its integral, Poisson kicks as arcs, diffusion, drift)
+    against the numpy twin: float64 to 1e-5, float32 to 1e-3."""
+    p = dynamics.perturb(jax.random.PRNGKey(3), params, 3.0)
+    ns = dynamics.init_noise(jax.random.PRNGKey(4), p).replace(since=jnp.float32(1.3))
+    draws = dynamics.draw(jax.random.PRNGKey(5), 6, 12)
     pose0 = np.array([1.0, -2.0, 0.3])
-    for freq in (5, 9, 57):
-        ref_pose, _, ref_tw = model_np.actuate_from_draws(
-            pose0, (float(ns.speed), np.asarray(ns.f0), np.asarray(ns.mu)), freq, 2.0,
-            model_np.to_numpy(p), np.asarray(normals), np.asarray(uniforms))
+    h = np.array([0.5, 0.5, 0.7, 0.0, 1.1, 0.2])
+    start = np.array([True, False, True, False, False, True])
+    for freq in (5, 9, 10, 57):
+        freqs = np.full(6, float(freq))
+        ref_pose, ref_ns, ref_poses = model_np.integrate(
+            pose0, (float(ns.speed), np.asarray(ns.f0), np.asarray(ns.mu), float(ns.since)), freqs, h,
+            start, model_np.to_numpy(p), *(np.asarray(a) for a in draws))
         with jax.enable_x64(True):
-            pose, _, tw = dynamics.actuate_from_draws(
-                jnp.asarray(pose0), _f64(ns), jnp.float64(freq), 2.0, _f64(p),
-                jnp.asarray(normals, jnp.float64), jnp.asarray(uniforms, jnp.float64))
-        np.testing.assert_allclose(np.asarray(pose), ref_pose, rtol=1e-5, atol=1e-5)
-        np.testing.assert_allclose(np.asarray(tw), ref_tw, rtol=1e-5, atol=1e-5)
-        pose32, _, _ = dynamics.actuate_from_draws(jnp.asarray(pose0, jnp.float32), ns, freq, 2.0, p,
-                                                   normals, uniforms)
+            pose, ns64, poses, _ = dynamics.integrate(jnp.asarray(pose0), _f64(ns), jnp.asarray(freqs), jnp.asarray(h),
+                                                      jnp.asarray(start), _f64(p), model.derive(_f64(p)), _f64(draws))
+        np.testing.assert_allclose(np.asarray(poses), ref_poses, rtol=1e-5, atol=1e-5)
+        assert float(ns64.speed) == pytest.approx(ref_ns[0], abs=1e-9)
+        pose32, _, _, _ = dynamics.integrate(jnp.asarray(pose0, jnp.float32), ns, freqs, h, start, p,
+                                             model.derive(p), draws)
         np.testing.assert_allclose(np.asarray(pose32), ref_pose, rtol=1e-3, atol=1e-3)
+
+
+@pytest.mark.parametrize("freq", [5.0, 9.0, 57.0])
+def test_a_drive_has_the_same_distribution_however_it_is_cut(params, freq):
+    """4 s at one frequency as 1 piece or as 8: the end pose's mean and spread agree (4000
+    robots; two-sample z-scores of the means and ratios of the standard deviations)."""
+    p = dynamics.perturb(jax.random.PRNGKey(0), params, 0.0)
+    d = model.derive(p)
+
+    def run(n, key):
+        k_ns, k_d = jax.random.split(key)
+        ns = dynamics.init_noise(k_ns, p)
+        h, start = dynamics.drive_pieces(4.0, 4.0 / n, n)
+        pose, _, _, _ = dynamics.integrate(jnp.zeros(3), ns, freq, h, start, p, d, dynamics.draw(k_d, n, 12))
+        return pose
+    keys = jax.random.split(jax.random.PRNGKey(1), 4000)
+    a = np.asarray(jax.jit(jax.vmap(lambda k: run(1, k)))(keys))
+    b = np.asarray(jax.jit(jax.vmap(lambda k: run(8, k)))(jax.random.split(jax.random.PRNGKey(2), 4000)))
+    se = np.sqrt((a.var(0) + b.var(0)) / len(a)) + 1e-9
+    assert np.all(np.abs(a.mean(0) - b.mean(0)) / se < 4.0), (a.mean(0), b.mean(0))
+    sd_a, sd_b = a.std(0), b.std(0)
+    assert np.all(np.abs(sd_a - sd_b) <= 0.1 * np.maximum(sd_a, sd_b) + 1e-4), (sd_a, sd_b)
+
+
+def test_ou_integral_moments():
+    """The exact joint draw of an OU value and its integral: sample moments vs closed form."""
+    tau, sigma, h, x0 = 0.5, 0.06, 1.3, 0.05
+    z = np.asarray(jax.random.normal(jax.random.PRNGKey(0), (2, 200_000)))
+    x_h, integral = dynamics.ou_with_integral(x0, z[0], z[1], h, tau, sigma)
+    x_h, integral = np.asarray(x_h), np.asarray(integral)
+    a = np.exp(-h / tau)
+    assert x_h.mean() == pytest.approx(a * x0, abs=5e-4)
+    assert integral.mean() == pytest.approx(x0 * tau * (1 - a), abs=5e-4)
+    assert integral.var() == pytest.approx(sigma ** 2 * tau ** 2 * (2 * h / tau - 3 + 4 * a - a * a), rel=0.02)
+    assert np.cov(x_h, integral)[0, 1] == pytest.approx(sigma ** 2 * tau * (1 - a) ** 2, rel=0.03)
+
+
+def test_kick_slots_hold_the_poisson_tail(params):
+    """The static kick slots (12 per piece in the env, 3 per video frame in the sweep) leave
+    a tail mass below 1e-3 at every commanded frequency of the nominal robot."""
+    from scipy import stats
+
+    d = model.derive(params)
+    n = params.noise
+    tw, bounce = jax.vmap(lambda f: model.twist_and_bounce(f, params, d))(jnp.arange(1.0, 101.0))
+    lam = n.kick_rate_per_cm * jnp.hypot(tw[:, 0], tw[:, 1]) + n.bounce_kick_rate * bounce
+    op = 5.0 * (1 + 4 * float(n.speed_sigma))            # the longest drive, speed 4 sigma up
+    assert float(stats.poisson.sf(12, float(lam.max()) * op)) < 1e-3
+    assert float(stats.poisson.sf(dynamics.FRAME_KICK_SLOTS, float(lam.max()) * op / 30 / 5.0)) < 1e-3
+
+
+def test_first_hit_on_arcs_matches_dense_sampling():
+    """The analytic entry of a drive's arcs into a disc = the first of 20,000 sampled points."""
+    rng = np.random.default_rng(0)
+    for trial in range(200):
+        tw = jnp.asarray([rng.uniform(0, 6), rng.uniform(-1, 1), rng.choice([0.0, rng.uniform(-1, 1)])], jnp.float32)
+        start = jnp.asarray([0.0, 0.0, rng.uniform(-np.pi, np.pi)], jnp.float32)
+        g = float(rng.uniform(0.5, 6.0))
+        star = jnp.asarray(rng.uniform(-15, 15, 2), jnp.float32)
+        path = dynamics.Path(start=start[None], length=jnp.asarray([g]), t0=jnp.zeros(1), rate=jnp.ones(1),
+                             twist=tw[None], drift=jnp.zeros((1, 2)))
+        hit, t, pose = dynamics.first_hit(path, star, 4.0)
+        us = np.linspace(0, g, 20_000)
+        pts = np.asarray(jax.vmap(lambda u: dynamics.se2_step(start, tw, u))(jnp.asarray(us)))
+        inside = np.linalg.norm(pts[:, :2] - np.asarray(star), axis=1) <= 4.0
+        assert bool(hit) == bool(inside.any()), trial
+        if inside.any():
+            assert float(t) == pytest.approx(us[np.argmax(inside)], abs=2e-3 * g + 1e-4), trial
+            assert np.linalg.norm(np.asarray(pose[:2]) - np.asarray(star)) == pytest.approx(
+                4.0 if us[np.argmax(inside)] > 0 else np.linalg.norm(np.asarray(start[:2] - star)), abs=0.02)
 
 
 def test_se2_step_is_exact_arc():

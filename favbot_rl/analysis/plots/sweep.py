@@ -78,3 +78,29 @@ def plot_trajectories(marks: np.ndarray, path: str | Path, fps: float = 30.0,
     fig.colorbar(sc, ax=axes, shrink=0.6, label="time (s)")
     fig.suptitle("Tracking-mark trajectories (cm), colour = time")
     _save(fig, Path(path))
+
+
+def plot_response(records: list[dict], path: str | Path) -> None:
+    """The noise-free response on a fine grid, the commanded frequencies marked, the paper's
+    two maxima as dashed lines."""
+    f = np.array([r["freq_khz"] for r in records])
+    v = np.array([r["v"] for r in records])
+    w = np.array([r["omega"] for r in records])
+    on = np.isclose(f, np.round(f))
+    fig, (ax_v, ax_w) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    ax_v.plot(f, v, "k-", lw=0.8, label="v, continuous")
+    ax_v.plot(f[on], v[on], "ko", ms=2.5, label="commanded (1 kHz steps)")
+    ax_v.axhline(6.9, color="b", ls="--", lw=0.8, label="paper's maximum 6.9 cm/s")
+    ax_w.plot(f, w, "r-", lw=0.8, label="omega, continuous (CCW +)")
+    ax_w.plot(f[on], w[on], "ro", ms=2.5)
+    for y in (0.19, -0.19):
+        ax_w.axhline(y, color="b", ls="--", lw=0.8)
+    ax_w.axhline(0, color="0.5", lw=0.6)
+    ax_v.set_ylabel("v (cm/s)")
+    ax_w.set_ylabel("omega (rad/s)")
+    ax_w.set_xlabel("drive frequency (kHz)")
+    ax_v.legend(fontsize=8, loc="upper right")
+    ax_w.legend(fontsize=8, loc="upper right")
+    ax_v.set_title("noise-free response between the commanded frequencies")
+    fig.tight_layout()
+    _save(fig, path)

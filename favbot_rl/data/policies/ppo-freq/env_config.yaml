@@ -2,7 +2,8 @@ robot: favbot
 camera: default
 action_mode: frequency
 duration_s: 1.0
-n_substeps: 1
+substep_s: 5.0
+kick_slots: 12
 vision_s: 3.59
 vision_std_s: 0.12
 success_radius_cm: 4.0

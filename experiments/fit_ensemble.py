@@ -1,0 +1,113 @@
+"""Fit the ensemble of plausible robots (configs/robot/ensemble/*.yaml).
+
+    JAX_PLATFORMS=cpu python experiments/fit_ensemble.py [--n 8] [--seed 0] [--starts 4] [--steps 1500]
+
+The paper prints two magnitudes (6.9 cm/s at 9 kHz, 0.19 rad/s at 59 kHz); every other
+number of the target table (``favbot_rl/data/paper_sweep_targets.csv``) is a plausible
+choice. Each ensemble member is fitted, by the nominal robot's procedure
+(``experiments/fit_nominal_robot.py``, warm-started from the nominal robot), to a target
+table drawn from these stated uncertainties:
+
+* every unprinted speed in 1-12 kHz, at 35 and 56-62 kHz: x lognormal(0, 0.35), and the
+  two printed numbers and the no-motion rows as printed;
+* every unprinted turn rate: x lognormal(0, 0.35) with its stated sign (9 kHz CW, 11 kHz
+  CCW, 56-58 CW, 59-62 CCW); the pairs the paper only calls opposite (4 vs 7, 2 vs 8 kHz)
+  swap sides with probability 1/2; 1, 3, 6, 10 and 12 kHz keep their magnitude drawn, sign
+  kept, so the low band still alternates.
+
+A member is kept when every paper feature holds on 3 seeds x 8 trials (``check``); the
+script draws until ``--n`` members are kept (at most 3 x n draws) and writes each YAML, its
+target table and ``experiments/results/robot/ensemble.json`` (targets, checks, maxima).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from fit_nominal_robot import TARGETS, check, fit  # noqa: E402
+
+from favbot_rl import config  # noqa: E402
+from favbot_rl.analysis import calibrate, paper  # noqa: E402
+from favbot_rl.config import CONFIG_ROOT  # noqa: E402
+from favbot_rl.io import atomic_write_json, atomic_write_text  # noqa: E402
+from favbot_rl.physics.params import load_robot  # noqa: E402
+
+PRINTED = {paper.V_MAX_KHZ: "v", paper.W_MAX_KHZ: "omega"}
+SPREAD = 0.35
+
+
+def draw_targets(base: calibrate.Sweep, rng: np.random.Generator) -> calibrate.Sweep:
+    """One plausible target table (see the module doc)."""
+    v_t, v_l, w = base.v_t.copy(), base.v_l.copy(), base.omega.copy()
+    for i, f in enumerate(base.freq_khz):
+        if f in paper.DEAD_KHZ:
+            continue
+        if PRINTED.get(int(f)) != "v":
+            s = np.exp(SPREAD * rng.standard_normal())
+            v_t[i], v_l[i] = v_t[i] * s, v_l[i] * s
+        if PRINTED.get(int(f)) != "omega":
+            w[i] *= np.exp(SPREAD * rng.standard_normal())
+    idx = {int(f): i for i, f in enumerate(base.freq_khz)}
+    for a, b in ((4, 7), (2, 8)):
+        if rng.random() < 0.5:
+            w[idx[a]], w[idx[b]] = -w[idx[a]], -w[idx[b]]
+    return calibrate.Sweep(base.freq_khz, np.hypot(v_t, v_l), v_t, v_l, w)
+
+
+def to_csv(t: calibrate.Sweep, note: str) -> str:
+    rows = [f"# {note}", "freq_khz,v,v_t,v_l,omega"] + [
+        f"{int(f)},{v:.4f},{vt:.4f},{vl:.4f},{w:.4f}" for f, v, vt, vl, w in zip(t.freq_khz, t.v, t.v_t, t.v_l, t.omega)]
+    return "\n".join(rows) + "\n"
+
+
+def main(argv=None) -> dict:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--n", type=int, default=8)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--starts", type=int, default=4)
+    ap.add_argument("--steps", type=int, default=1500)
+    ap.add_argument("--out", default=str(CONFIG_ROOT / "robot" / "ensemble"))
+    ap.add_argument("--report", default=str(Path(__file__).resolve().parent / "results" / "robot" / "ensemble.json"))
+    args = ap.parse_args(argv)
+    rng = np.random.default_rng(args.seed)
+    base = calibrate.read_sweep_csv(TARGETS)
+    nominal = load_robot("favbot")
+    out = Path(args.out)
+    kept, tried = [], []
+    t0 = time.perf_counter()
+    for draw in range(3 * args.n):
+        if len(kept) == args.n:
+            break
+        name = f"member{len(kept):02d}"
+        targets = draw_targets(base, rng)
+        fitted, rep = fit(nominal.replace(name=name), targets, starts=args.starts, steps=args.steps,
+                          seed=args.seed + draw)
+        chk = check(fitted, seeds=(0, 1, 2), trials=8)
+        entry = {"draw": draw, "name": name if chk["all_hold"] else None, "loss": rep["loss"],
+                 "rms_v": rep["rms_v"], "rms_omega": rep["rms_omega"], "check": chk,
+                 "targets": {"freq_khz": targets.freq_khz.tolist(), "v_t": targets.v_t.tolist(),
+                             "v_l": targets.v_l.tolist(), "omega": targets.omega.tolist()}}
+        tried.append(entry)
+        print(json.dumps({"draw": draw, "kept": chk["all_hold"], "failed": [r["failed"] for r in chk["per_seed"]],
+                          "continuous": chk["continuous"], "s": round(time.perf_counter() - t0)}), flush=True)
+        if chk["all_hold"]:
+            config.save(fitted, out / f"{name}.yaml")
+            atomic_write_text(out / f"{name}.targets.csv", to_csv(
+                targets, f"ensemble {name}: targets drawn by experiments/fit_ensemble.py (seed {args.seed}, draw {draw})"))
+            kept.append(name)
+    report = {"seed": args.seed, "n": args.n, "kept": kept, "draws": tried,
+              "seconds": time.perf_counter() - t0}
+    atomic_write_json(args.report, report)
+    print(f"kept {len(kept)} of {len(tried)} draws -> {out}")
+    return report
+
+
+if __name__ == "__main__":
+    main()

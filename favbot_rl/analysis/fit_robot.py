@@ -1,0 +1,160 @@
+"""Fitting a physically regular robot to the paper's sweep (the nominal robot and its ensemble).
+
+``calibrate.make_loss`` fits a measured sweep. The paper prints only two magnitudes, so
+a robot fitted to it must be held by physics where the data are silent. ``make_loss`` adds,
+to the misfit of a target table (``PaperFit.weak_rows`` weighted down: the values the
+paper does not print):
+
+* priors: every resonance's calibration factor log-normal around beam theory (``calib``
+  = 1, ``calib_sigma``), Q inside ``q_range`` (the parametrisation), a pull toward low Q
+  (the smoothest response that meets the facts);
+* the continuous response on a ``grid_khz`` grid, not only at the commanded frequencies:
+  no speed above ``cap`` x 6.9 cm/s and no turn rate above ``cap`` x 0.19 rad/s anywhere,
+  and stillness inside the no-motion bands;
+* margins on the maxima the paper states (9 kHz fastest by ``v_margin``, 59 kHz the
+  fastest turn by ``w_margin``, 5 kHz the straightest) and on the signs and radii of the
+  stated turns;
+* the same facts on ``n_perturb`` robots drawn from the manufacturing tolerances
+  (``dynamics.perturb``: bristle lengths, diameters and tilt, centre of mass, modal spread),
+  so that the response to them is smooth and bounded.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import optax
+
+from favbot_rl.analysis import paper
+from favbot_rl.analysis.calibrate import FitVars, Sweep, _drive_ratio, _margin, _to_params
+from favbot_rl.physics import dynamics, model
+from favbot_rl.physics.params import RobotParams
+
+
+@dataclasses.dataclass(frozen=True)
+class PaperFit:
+    """The physical priors and the paper's facts a fit must meet (see the module doc)."""
+    q_range: tuple[float, float] = (2.0, 30.0)  # contact resonances: a 2-3 kHz feature at 57 kHz is Q ~ 20-30
+    calib_sigma: float = 0.2        # log-sd of the calibration factor around beam theory
+    q_pull: float = 0.02            # weight of mean log Q (smoothness)
+    grid_khz: float = 0.05          # the continuous-response grid of the nominal robot
+    perturbed_grid_khz: float = 0.25  # and of the perturbed robots
+    cap: float = 1.1                # nothing faster than cap x the paper's maxima, anywhere
+    v_margin: float = 0.6           # cm/s: v(9) above every other commanded frequency
+    w_margin: float = 0.02          # rad/s: |omega(59)| above every other commanded frequency
+    sign_margin: float = 0.015      # rad/s: stated turn directions hold by this
+    straight_factor: float = 2.0    # curvature(5 kHz) x this <= every other 1-12 kHz curvature
+    tight_radius_cm: float = 4.0    # 56-62 kHz: v <= this x |omega|
+    lateral_factor: float = 1.3     # 35, 56-62 kHz: |v_l| >= this x |v_t|
+    n_perturb: int = 16             # tolerance robots per loss evaluation
+    weak_rows: tuple[int, ...] = tuple(f for f in range(1, 13) if f != paper.V_MAX_KHZ) + (35, 56, 57, 58, 60, 61, 62)
+    weak_weight: float = 0.3        # misfit weight of the rows the paper does not print
+    dead_margin: float = 0.3        # no-motion rows: every contact this far below friction
+    live_margin: float = 0.15       # moving rows: the most driven contact this far above it
+    sensitive_khz: tuple[int, ...] = (9, 10, 11)   # the erratic modes: above the bounce threshold
+
+
+def _dead_mask(freqs) -> jnp.ndarray:
+    f = np.asarray(freqs)
+    return jnp.asarray(np.any([(f >= lo) & (f <= hi) for lo, hi in paper.DEAD_BANDS_KHZ], axis=0))
+
+
+def _fact_hinges(tab: jnp.ndarray, spec: PaperFit) -> jnp.ndarray:
+    """Squared hinges of the stated facts on a noise-free twist table (100, 3) at 1..100 kHz."""
+    v = jnp.sqrt(tab[:, 0] ** 2 + tab[:, 1] ** 2 + 1e-12)
+    w = tab[:, 2]
+    at = lambda f: f - 1
+    others = lambda f: jnp.arange(100) != at(f)
+    v_other = jnp.max(jnp.where(others(paper.V_MAX_KHZ), v, 0.0))
+    w_other = jnp.max(jnp.where(others(paper.W_MAX_KHZ), jnp.abs(w), 0.0))
+    m = spec.sign_margin
+    cw = jnp.stack([w[at(f)] + m for f in (9, 56, 57, 58, 4, 8)])        # must be <= 0
+    ccw = jnp.stack([m - w[at(f)] for f in (11, 59, 60, 61, 62, 7, 2)])  # must be <= 0
+    tight = jnp.stack([v[at(f)] - spec.tight_radius_cm * jnp.abs(w[at(f)]) for f in range(56, 63)])
+    lateral = jnp.stack([spec.lateral_factor * jnp.abs(tab[at(f), 0]) - jnp.abs(tab[at(f), 1])
+                         for f in (35,) + tuple(range(56, 63))])
+    low = jnp.arange(12)
+    curv = jnp.abs(w[low]) / (v[low] + 0.05)
+    straight = spec.straight_factor * curv[at(5)] - jnp.min(jnp.where(low != at(5), curv, jnp.inf))
+    set2 = 2.5 * jnp.maximum(jnp.abs(w[at(9)]), jnp.abs(w[at(11)])) - jnp.minimum(jnp.abs(w[at(57)]),
+                                                                                 jnp.abs(w[at(59)]))
+    forward = jnp.stack([0.5 - tab[at(2), 0], 0.5 - tab[at(8), 0]])
+    terms = [(spec.v_margin - (v[at(9)] - v_other)) / 0.5, (spec.w_margin - (jnp.abs(w[at(59)]) - w_other)) / 0.02,
+             cw / 0.02, ccw / 0.02, tight / 0.5, lateral / 0.3, straight / 0.02, set2 / 0.02, forward / 0.5]
+    return sum(jnp.sum(jax.nn.relu(t) ** 2) for t in terms)
+
+
+def _speed(tw) -> jnp.ndarray:
+    """|(v_t, v_l)| with a finite gradient at rest (the no-motion bands are exactly still)."""
+    return jnp.sqrt(tw[..., 0] ** 2 + tw[..., 1] ** 2 + 1e-12)
+
+
+def _caps(v, w, spec: PaperFit) -> jnp.ndarray:
+    return (jnp.mean(jax.nn.relu(v - spec.cap * paper.V_MAX_CM_S) ** 2)
+            + jnp.mean((jax.nn.relu(jnp.abs(w) - spec.cap * paper.W_MAX_RAD_S) / 0.02) ** 2))
+
+
+def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), seed: int = 0):
+    """``loss(vars, softness)`` of the fit variables against ``targets`` and the facts."""
+    freqs = jnp.asarray(targets.freq_khz, jnp.float32)
+    target = jnp.asarray(np.stack([targets.v_t, targets.v_l, targets.omega], -1), jnp.float32)
+    weight = jnp.asarray(np.where(np.isin(targets.freq_khz, spec.weak_rows), spec.weak_weight, 1.0), jnp.float32)
+    still = jnp.asarray(targets.still)
+    sens = jnp.asarray(np.isin(targets.freq_khz, np.asarray(spec.sensitive_khz, np.int64)))
+    scale = jnp.stack([0.05 + 0.05 * jnp.abs(target[:, 0]) + 0.05 * jnp.abs(target[:, 1]),
+                       0.05 + 0.05 * jnp.abs(target[:, 0]) + 0.05 * jnp.abs(target[:, 1]),
+                       0.004 + 0.05 * jnp.abs(target[:, 2])], -1)
+    table = jnp.arange(1.0, 101.0)
+    grid = jnp.arange(1.0, 100.0 + 1e-6, spec.grid_khz)
+    coarse = jnp.arange(1.0, 100.0 + 1e-6, spec.perturbed_grid_khz)
+    dead_grid = _dead_mask(np.asarray(grid))
+    keys = jax.random.split(jax.random.PRNGKey(seed), spec.n_perturb)
+
+    def loss(v: FitVars, softness):
+        p = _to_params(v, base, softness, spec.q_range)
+        twists = jax.vmap(model.twist, in_axes=(0, None, None))
+
+        def robot(key):   # a tolerance robot: its noisy twist at the targets, its facts, its caps
+            k1, k2 = jax.random.split(key)
+            q = dynamics.perturb(k1, p)
+            ns = dynamics.init_noise(k2, q)
+            d = model.derive(q)
+            noisy = jax.vmap(lambda f: model.twist(f, q, d, ns.f0, ns.mu))(freqs) * (1.0 + ns.speed)
+            tab = twists(table, q, d)
+            tw = twists(coarse, q, d)
+            return noisy, _fact_hinges(tab, spec), _caps(_speed(tw), tw[:, 2], spec)
+        noisy, facts_r, caps_r = jax.vmap(robot)(keys)
+        pred = jnp.mean(noisy, axis=0)
+        fit = jnp.sum(weight[:, None] * optax.huber_loss(pred / scale, target / scale, delta=1.0)) \
+            / (3.0 * jnp.sum(weight))
+        d = model.derive(p)
+        margin = jax.vmap(_margin, in_axes=(0, None))(freqs, p)
+        friction = jnp.where(still, jax.nn.relu(margin + spec.dead_margin), jax.nn.relu(spec.live_margin - margin))
+        grid_margin = jax.vmap(_margin, in_axes=(0, None))(grid, p)
+        dead = jnp.sum(jnp.where(dead_grid, jax.nn.relu(grid_margin + 0.5 * spec.dead_margin), 0.0) ** 2) \
+            / jnp.sum(dead_grid)
+        load_ratio = jax.vmap(lambda f: jnp.max(_drive_ratio(f, p)[1]))(freqs)
+        a = p.bounce_threshold
+        bounce = jnp.where(sens, jax.nn.relu(a + 0.3 - load_ratio), jax.nn.relu(load_ratio - (a - 0.2)))
+        tab = twists(table, p, d)
+        tw = twists(grid, p, d)
+        prior = jnp.mean((jnp.log(p.mode_calib) / spec.calib_sigma) ** 2)
+        return (fit + 100.0 * jnp.mean(friction ** 2) + 100.0 * dead + 10.0 * jnp.mean(bounce ** 2)
+                + 10.0 * _fact_hinges(tab, spec) + 1.0 * jnp.mean(facts_r)
+                + 100.0 * _caps(_speed(tw), tw[:, 2], spec) + 10.0 * jnp.mean(caps_r)
+                + 1e-2 * prior + spec.q_pull * jnp.mean(jnp.log(p.mode_q)))
+    return loss
+
+
+def continuous_maxima(p: RobotParams, step_khz: float = 0.01) -> dict:
+    """The noise-free response's maxima on a fine grid over 1-100 kHz."""
+    grid = jnp.arange(1.0, 100.0 + 1e-6, step_khz)
+    tw = np.asarray(jax.jit(jax.vmap(model.twist, in_axes=(0, None)))(grid, p))
+    v = np.hypot(tw[:, 0], tw[:, 1])
+    g = np.asarray(grid)
+    return {"max_v_cm_s": float(v.max()), "max_v_khz": float(g[v.argmax()]),
+            "max_abs_omega_rad_s": float(np.abs(tw[:, 2]).max()),
+            "max_abs_omega_khz": float(g[np.abs(tw[:, 2]).argmax()])}
