@@ -6,11 +6,10 @@
 The whole chain, scripted:
 
 1. The mode plan (``PLAN``): ten resonances, each tied to one bristle, an effective tip
-   boundary condition and mode order. Its f0 starts where the target table peaks
-   (picked by hand from ``favbot_rl/data/paper_sweep_targets.csv``, the nearest
-   beam-theory mode of a plausible boundary condition), Q at 8, and a slip direction,
-   rectification phase and contact participation that give the feature's sign (the sign
-   structure of the earlier fit, rounded). The calibration factor is f0 / beam theory.
+   boundary condition and mode order (the beam-theory frequency nearest the feature of
+   the target table it makes); the starting f0, Q, slip direction, rectification phase,
+   participation and gain are the earlier fit's, rounded, with Q brought into 2-30. The
+   calibration factor is f0 / beam theory.
 2. The fit (``favbot_rl.analysis.fit_robot``): the target table's misfit (the paper's two
    magnitudes and the no-motion bands strongly, the unprinted values weakly), priors
    pulling every calibration factor toward beam theory and Q toward low values inside
@@ -48,18 +47,20 @@ from favbot_rl.physics.params import BEAM_EIGENVALUES, BristleConfig, ModeConfig
 TARGETS = DATA_ROOT / "paper_sweep_targets.csv"
 BRISTLES = (BristleConfig("front", 0.66, 12.0, 0.0), BristleConfig("left", 0.51, 12.0, 120.0),
             BristleConfig("right", 0.79, 12.0, -120.0))
-#: (bristle, boundary, order, start f0 kHz, phi deg, psi deg, share (front, left, right), gain)
+#: (bristle, boundary, order, start f0 kHz, phi deg, psi deg, share (front, left, right), gain, Q):
+#: the starting point, the earlier fit's mode set (commit c4bcd15) rounded, its Q brought into
+#: the 2-30 range; the fit's priors pull toward beam theory and low Q, not toward these
 PLAN = (
-    (1, "free", 1, 2.3, 0.0, 30.0, (0.9, 0.8, 0.9), 0.09),      # 2 kHz forward, slight CCW
-    (1, "guided", 1, 3.8, 0.0, -50.0, (0.8, 0.9, 0.8), 0.25),   # 3-4 kHz, CW
-    (0, "guided", 1, 5.4, 0.0, -15.0, (0.7, 0.8, 0.9), 0.16),   # 5 kHz, straight
-    (2, "guided", 1, 7.1, -80.0, 0.0, (0.5, 1.1, 0.6), 0.03),   # 7 kHz, CCW
-    (1, "pinned", 1, 9.6, 0.0, 30.0, (5.0, 0.8, 0.7), 0.09),    # 9 kHz, fastest, CW
-    (0, "pinned", 1, 11.3, 0.0, -10.0, (0.0, 0.9, 1.0), 0.12),  # 11 kHz, CCW
-    (1, "pinned", 2, 35.0, 75.0, -10.0, (1.0, 1.0, -0.9), 0.05),  # 35 kHz, lateral drift
-    (2, "pinned", 2, 61.7, -95.0, 15.0, (0.7, 0.9, -0.9), 0.06),  # 60-62 kHz
-    (0, "free", 3, 56.5, 100.0, -15.0, (0.3, -0.8, 0.5), 0.05),   # 56-58 kHz, tight CW
-    (1, "guided", 3, 59.0, -100.0, -70.0, (0.2, 0.7, -0.8), 0.15),  # 59 kHz, fastest CCW turn
+    (1, "free", 1, 2.31, -0.6, 32.5, (0.954, 0.755, 0.880), 0.0908, 2.0),       # 2 kHz forward
+    (1, "guided", 1, 3.79, 0.4, -52.3, (0.844, 0.914, 0.810), 0.2621, 2.0),     # 3-4 kHz
+    (0, "guided", 1, 5.42, 3.5, -13.1, (0.683, 0.789, 0.889), 0.1603, 13.3),    # 5 kHz straight
+    (2, "guided", 1, 7.14, -78.4, -3.5, (0.472, 1.107, 0.628), 0.0326, 7.3),    # 7 kHz
+    (1, "pinned", 1, 9.59, -0.3, 33.1, (5.502, 0.811, 0.705), 0.0913, 5.1),     # 9 kHz fastest, CW
+    (2, "pinned", 1, 11.30, 0.0, -8.6, (0.013, 0.927, 0.971), 0.1217, 30.0),    # 11 kHz CCW
+    (1, "pinned", 2, 34.99, 75.8, -8.6, (0.964, 0.974, -0.918), 0.0466, 30.0),  # 35 kHz lateral
+    (2, "pinned", 2, 61.70, -96.1, 13.4, (0.725, 0.899, -0.905), 0.0653, 30.0),  # 60-62 kHz
+    (0, "free", 3, 56.45, 99.3, -13.6, (0.259, -0.820, 0.548), 0.0541, 30.0),   # 56-58 kHz CW
+    (1, "guided", 3, 59.00, -100.3, -71.7, (0.242, 0.705, -0.826), 0.1476, 30.0),  # 59 kHz fastest turn
 )
 #: the check's seeds and trials
 CHECK_SEEDS, CHECK_TRIALS = tuple(range(10)), 16
@@ -78,9 +79,9 @@ def plan_robot(name: str = "favbot") -> RobotConfig:
                                                                            (1.0, 1.0, 1.0)),))
     c = math.sqrt(template.youngs_modulus_gpa * 1e9 / template.density_kg_m3)
     modes = tuple(ModeConfig(bristle=b, boundary=bc, order=o, calib=round(f / beam_khz(BRISTLES[b], bc, o, c), 5),
-                             q=8.0, gain=g, phi_deg=phi, psi_deg=psi, share=share)
-                  for b, bc, o, f, phi, psi, share, g in PLAN)
-    return dataclasses.replace(template, modes=modes, speed_scale_cm_s=16.0)
+                             q=q, gain=g, phi_deg=phi, psi_deg=psi, share=share)
+                  for b, bc, o, f, phi, psi, share, g, q in PLAN)
+    return dataclasses.replace(template, modes=modes, speed_scale_cm_s=16.2)
 
 
 def check(cfg: RobotConfig, seeds=CHECK_SEEDS, trials=CHECK_TRIALS) -> dict:
@@ -105,7 +106,7 @@ def fit(start: RobotConfig, targets, *, starts: int, steps: int, seed: int, spec
     loss = fit_robot.make_loss(targets, base, spec, seed=seed)
     finals, losses = calibrate.optimise(loss, v0, starts=starts, steps=steps, lr=0.01, seed=seed,
                                         init_noise=init_noise, soft_hi=0.3, soft_lo=float(start.softness),
-                                        polish_steps=300)
+                                        polish_steps=300, report_every=250)
     best = int(jnp.argmin(losses))
     vbest = jax.tree_util.tree_map(lambda a: a[best], finals)
     fitted = calibrate.to_config(start, calibrate._to_params(vbest, base, float(start.softness), spec.q_range))

@@ -137,7 +137,7 @@ def make_loss(sweep: Sweep, base: RobotParams, *, n_perturb=8, seed=0, dead_marg
     calib0 = base.mode_calib
     keys = jax.random.split(jax.random.PRNGKey(seed), n_perturb)
 
-    def loss(v: FitVars, softness):
+    def loss(v: FitVars, softness, ramp=1.0):
         p = _to_params(v, base, softness)
         def noisy_twist(key):  # a perturbed robot with its noise processes at a random state
             k1, k2 = jax.random.split(key)
@@ -166,11 +166,13 @@ _twists = jax.jit(jax.vmap(model.twist, in_axes=(0, None)))
 
 
 def optimise(loss, v0: FitVars, *, starts: int, steps: int, lr: float, seed: int, init_noise: float,
-             soft_hi: float, soft_lo: float, polish_steps: int):
-    """Minimise ``loss(vars, softness)`` from ``starts`` jittered copies of ``v0`` (start 0 is
+             soft_hi: float, soft_lo: float, polish_steps: int, report_every: int = 0):
+    """Minimise ``loss(vars, softness, ramp)`` (``ramp`` 0 -> 1 over the first half: the weight
+    of terms that should come in gradually) from ``starts`` jittered copies of ``v0`` (start 0 is
     ``v0`` itself; ``init_noise`` a scale, or a ``FitVars`` of scales per variable): Adam while
     the dead zone sharpens from ``soft_hi`` to ``soft_lo``, then L-BFGS on the sharp loss.
-    Returns every start's final vars and loss."""
+    ``report_every`` > 0 prints the starts' losses every so many Adam steps. Returns every
+    start's final vars and loss."""
     keys = jax.random.split(jax.random.PRNGKey(seed), starts)
     scales = init_noise if isinstance(init_noise, FitVars) else jax.tree_util.tree_map(
         lambda _: init_noise, v0)
@@ -193,8 +195,11 @@ def optimise(loss, v0: FitVars, *, starts: int, steps: int, lr: float, seed: int
             v, state = carry
             frac = i / steps
             softness = soft_hi * (soft_lo / soft_hi) ** jnp.minimum(1.0, 1.5 * frac)
-            val, g = jax.value_and_grad(loss)(v, softness)
+            val, g = jax.value_and_grad(loss)(v, softness, jnp.minimum(1.0, 2.0 * frac))
             upd, state = opt.update(g, state, v)
+            if report_every:
+                jax.lax.cond(jnp.mod(i, report_every) == 0,
+                             lambda: jax.debug.print("fit step {i}: loss {l}", i=i, l=val), lambda: None)
             return (optax.apply_updates(v, upd), state), val
         (v, _), hist = jax.lax.scan(step, (v, state), jnp.arange(steps, dtype=jnp.float32))
         # POLISH: L-BFGS on the sharp dead zone, where Adam's fixed step stalls

@@ -62,6 +62,12 @@ def _dead_mask(freqs) -> jnp.ndarray:
     return jnp.asarray(np.any([(f >= lo) & (f <= hi) for lo, hi in paper.DEAD_BANDS_KHZ], axis=0))
 
 
+def _hinge(x) -> jnp.ndarray:
+    """Penalty of a violation ``x > 0``: quadratic below 1, linear beyond (a far-off start is
+    pulled in without these terms swamping the misfit)."""
+    return optax.huber_loss(jax.nn.relu(x), delta=1.0)
+
+
 def _fact_hinges(tab: jnp.ndarray, spec: PaperFit) -> jnp.ndarray:
     """Squared hinges of the stated facts on a noise-free twist table (100, 3) at 1..100 kHz."""
     v = jnp.sqrt(tab[:, 0] ** 2 + tab[:, 1] ** 2 + 1e-12)
@@ -84,7 +90,7 @@ def _fact_hinges(tab: jnp.ndarray, spec: PaperFit) -> jnp.ndarray:
     forward = jnp.stack([0.5 - tab[at(2), 0], 0.5 - tab[at(8), 0]])
     terms = [(spec.v_margin - (v[at(9)] - v_other)) / 0.5, (spec.w_margin - (jnp.abs(w[at(59)]) - w_other)) / 0.02,
              cw / 0.02, ccw / 0.02, tight / 0.5, lateral / 0.3, straight / 0.02, set2 / 0.02, forward / 0.5]
-    return sum(jnp.sum(jax.nn.relu(t) ** 2) for t in terms)
+    return sum(jnp.sum(_hinge(t)) for t in terms)
 
 
 def _speed(tw) -> jnp.ndarray:
@@ -93,12 +99,14 @@ def _speed(tw) -> jnp.ndarray:
 
 
 def _caps(v, w, spec: PaperFit) -> jnp.ndarray:
-    return (jnp.mean(jax.nn.relu(v - spec.cap * paper.V_MAX_CM_S) ** 2)
-            + jnp.mean((jax.nn.relu(jnp.abs(w) - spec.cap * paper.W_MAX_RAD_S) / 0.02) ** 2))
+    return (jnp.mean(_hinge(v - spec.cap * paper.V_MAX_CM_S))
+            + jnp.mean(_hinge((jnp.abs(w) - spec.cap * paper.W_MAX_RAD_S) / 0.02)))
 
 
-def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), seed: int = 0):
-    """``loss(vars, softness)`` of the fit variables against ``targets`` and the facts."""
+def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), seed: int = 0,
+              terms: bool = False):
+    """``loss(vars, softness)`` of the fit variables against ``targets`` and the facts
+    (``terms``: a dict of the weighted terms instead of their sum)."""
     freqs = jnp.asarray(targets.freq_khz, jnp.float32)
     target = jnp.asarray(np.stack([targets.v_t, targets.v_l, targets.omega], -1), jnp.float32)
     weight = jnp.asarray(np.where(np.isin(targets.freq_khz, spec.weak_rows), spec.weak_weight, 1.0), jnp.float32)
@@ -113,7 +121,7 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
     dead_grid = _dead_mask(np.asarray(grid))
     keys = jax.random.split(jax.random.PRNGKey(seed), spec.n_perturb)
 
-    def loss(v: FitVars, softness):
+    def loss(v: FitVars, softness, ramp=1.0):
         p = _to_params(v, base, softness, spec.q_range)
         twists = jax.vmap(model.twist, in_axes=(0, None, None))
 
@@ -142,10 +150,14 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
         tab = twists(table, p, d)
         tw = twists(grid, p, d)
         prior = jnp.mean((jnp.log(p.mode_calib) / spec.calib_sigma) ** 2)
-        return (fit + 100.0 * jnp.mean(friction ** 2) + 100.0 * dead + 10.0 * jnp.mean(bounce ** 2)
-                + 10.0 * _fact_hinges(tab, spec) + 1.0 * jnp.mean(facts_r)
-                + 100.0 * _caps(_speed(tw), tw[:, 2], spec) + 10.0 * jnp.mean(caps_r)
-                + 1e-2 * prior + spec.q_pull * jnp.mean(jnp.log(p.mode_q)))
+        # the facts and caps come in gradually (``ramp`` 0 -> 1 over the first half of the fit)
+        parts = {"fit": fit, "friction": 100.0 * jnp.mean(friction ** 2), "dead_grid": 100.0 * dead,
+                 "bounce": 10.0 * jnp.mean(bounce ** 2), "facts": ramp * 0.5 * _fact_hinges(tab, spec),
+                 "facts_perturbed": ramp * 0.1 * jnp.mean(facts_r),
+                 "caps": ramp * 5.0 * _caps(_speed(tw), tw[:, 2], spec),
+                 "caps_perturbed": ramp * 1.0 * jnp.mean(caps_r), "calib_prior": 1e-2 * prior,
+                 "q_pull": spec.q_pull * jnp.mean(jnp.log(p.mode_q))}
+        return parts if terms else sum(parts.values())
     return loss
 
 

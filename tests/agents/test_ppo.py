@@ -222,6 +222,7 @@ def _tree_equal(a, b) -> bool:
     return len(la) == len(lb) and all(np.array_equal(np.asarray(x), np.asarray(y)) for x, y in zip(la, lb))
 
 
+@pytest.mark.slow
 def test_same_seed_same_run_and_exact_resume(easy, tmp_path):
     cfg, env_cfg, trainer = easy
     kw = dict(progress=False, trainer=trainer)
@@ -246,6 +247,7 @@ def test_same_seed_same_run_and_exact_resume(easy, tmp_path):
     assert not _tree_equal(other.params, straight.params)
 
 
+@pytest.mark.slow
 def test_short_training_on_easy_beats_random(easy, tmp_path):
     cfg, env_cfg, trainer = easy
     runner, rows = ppo.train_loop(cfg, env_cfg, tmp_path, progress=False, trainer=trainer)
@@ -272,6 +274,7 @@ def test_short_training_on_easy_beats_random(easy, tmp_path):
     assert trained["mission_time_s"]["mean"] < 0.5 * cfg.max_time_s
 
 
+@pytest.mark.slow
 def test_cli_trains_duration_env_and_resolves_resume(tmp_path, capsys):
     import argparse
 

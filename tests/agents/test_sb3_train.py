@@ -61,6 +61,7 @@ def test_cli_errors_message(tmp_path, capsys):
     assert "dqn-sb3 does not train on 'favbot/FAVbot-v0'" in err and "favbot/FAVbotDurationFlat-v0" in err
 
 
+@pytest.mark.slow
 def test_ppo_seeded_resume_and_cli(tmp_path):
     cfg = load_sb3_config("ppo_sb3", **TINY)
     a = sb3_train.train(cfg, tmp_path / "a", tensorboard=True, progress=False)
@@ -105,6 +106,7 @@ def test_ppo_seeded_resume_and_cli(tmp_path):
     assert (d.total_timesteps, d.seed) == (64, 2)
 
 
+@pytest.mark.slow
 def test_dqn_flat(tmp_path):
     # 2 envs, as test_sb3_env's DQN test: the flat env compiles once per process
     cfg = load_sb3_config("dqn_sb3", max_time_s=20.0, num_envs=2, total_timesteps=128, buffer_size=256,

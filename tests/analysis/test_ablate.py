@@ -122,6 +122,7 @@ def test_tiny_run_failure_recorded_and_resume(tmp_path, capsys, monkeypatch):
     assert (ok / "metrics.json").stat().st_mtime_ns == mtime
 
 
+@pytest.mark.slow
 def test_spawn_workers_two_cells(tmp_path):
     grid = parse_grid({**TINY, "axes": {"env.vision_s": [3.59, 1.0]}, "seeds": [5]})
     s = run_grid(grid, tmp_path, jobs=2, log=lambda *a: None)

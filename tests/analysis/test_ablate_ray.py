@@ -24,6 +24,7 @@ def ray_tmpdir(monkeypatch):
     shutil.rmtree(d, ignore_errors=True)
 
 
+@pytest.mark.slow
 def test_ray_local_instance_runs_resumes_and_records_failure(tmp_path, ray_tmpdir):
     import ray
 

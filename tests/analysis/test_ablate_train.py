@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 
+import pytest
 import yaml
 
 from favbot_rl import cli
@@ -37,6 +38,7 @@ def _kill_after_one_chunk(monkeypatch):
     monkeypatch.setattr(ppo, "train_loop", killed)
 
 
+@pytest.mark.slow
 def test_training_cells_fail_resume_share_and_skip(tmp_path, capsys, monkeypatch):
     out = tmp_path / "out"
     grid = parse_grid(GRID)

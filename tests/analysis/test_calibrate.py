@@ -43,6 +43,7 @@ def write_sweep(path, table, freqs):
     path.write_text("\n".join(lines) + "\n")
 
 
+@pytest.mark.slow
 def test_fit_back_recovers_a_perturbed_robot(tmp_path, capsys):
     base = quiet(load_robot("favbot"))
     cfgio.save(base, tmp_path / "base.yaml")

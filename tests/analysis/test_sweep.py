@@ -78,6 +78,7 @@ def test_9_to_11khz_are_the_fragile_modes(rec):
         assert rec[f]["omega_std"] >= 1.5 * rec[5]["omega_std"], f
 
 
+@pytest.mark.slow
 def test_sweep_cli_writes_json_csv_and_figures(tmp_path):
     from favbot_rl.cli import main
     assert main(["sweep", "--out", str(tmp_path), "--trials", "2", "--seed", "1"]) == 0

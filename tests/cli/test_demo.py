@@ -2,9 +2,12 @@
 
 import json
 
+import pytest
+
 from favbot_rl.cli import main
 
 
+@pytest.mark.slow
 def test_demo_end_to_end(tmp_path, capsys):
     assert main(["demo", "--out", str(tmp_path), "--episodes", "4", "--trials", "1"]) == 0
     out = capsys.readouterr().out

@@ -25,6 +25,7 @@ def env():
     return FavbotEnv(EnvConfig(action_mode="duration"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["set1", "set2"])
 def test_policy_drives_the_tables_setting_for_every_class(env, name):
     table = load_table(name)

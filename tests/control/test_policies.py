@@ -38,6 +38,7 @@ def test_frequency_only_policy_uses_the_env_configs_fixed_duration():
     np.testing.assert_array_equal(act((np.eye(100)[[7]],), jnp.zeros((1, 30, 40), jnp.uint8)), [[7, 19]])
 
 
+@pytest.mark.slow
 def test_fresh_run_directory_evaluates_through_the_cli(tmp_path, capsys):
     run = tmp_path / "run"
     assert cli.main(["train", "--config", "easy", "--timesteps", "1024", "--out", str(run),

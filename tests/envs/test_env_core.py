@@ -77,6 +77,7 @@ def test_same_seed_bitwise_identical_and_seeds_differ(batched):
     assert not np.array_equal(o1, o3)
 
 
+@pytest.mark.slow
 def test_no_prng_key_reuse(env):
     with jax.debug_key_reuse(True):            # typed keys: the checker tracks them
         state = env.reset(jax.random.key(1))
@@ -119,6 +120,7 @@ def test_numeric_env_fields_are_traced_and_compile_once(env, tmp_path):
     assert 25.0 <= d0 <= 26.0
 
 
+@pytest.mark.slow
 def test_a_batch_mixes_env_params(env):
     latency = jnp.array([0.5, 3.59, 10.0], jnp.float32)
     params = jax.vmap(lambda v: env.default_params.replace(vision_s=v, vision_std_s=jnp.float32(0.0)))(latency)
@@ -200,6 +202,7 @@ def test_moving_target_is_replaced(env):
     assert state.pipeline_state.targets.shape == (3, 3)
 
 
+@pytest.mark.slow
 def test_auto_reset_draws_a_fresh_scenario():
     env = FavbotEnv(EnvConfig(max_time_s=4.0))          # every step ends the episode
     wrapped = AutoReset(env, 4)
@@ -215,6 +218,7 @@ def test_auto_reset_draws_a_fresh_scenario():
     assert np.all(np.asarray(state.info["episode_length"]) == 1.0)
 
 
+@pytest.mark.slow
 def test_obs_finite_and_metrics_present(batched):
     obs, rew, state = _rollout(batched, 9, steps=4)
     assert np.all(np.isfinite(rew))

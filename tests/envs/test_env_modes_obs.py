@@ -66,6 +66,7 @@ def test_gym_env_returns_vector_observations(observation):
         np.testing.assert_allclose(obs2, core.bearing_obs(sim), atol=1e-6)
 
 
+@pytest.mark.slow
 def test_vector_obs_through_the_vector_and_sb3_adapters():
     from favbot_rl.envs.adapters.sb3_vec_env import FavbotSB3VecEnv
 
@@ -221,6 +222,7 @@ def tiny_run(tmp_path_factory):
     return cfg, env_cfg, trainer, runner, rows, out
 
 
+@pytest.mark.slow
 def test_tiny_ppo_on_bearing_and_modes_is_deterministic(tiny_run, tmp_path):
     from favbot_rl.agents import ppo
 

@@ -174,6 +174,7 @@ def test_rgb_array_render(env):
 
 
 # ----------------------------------------------------------------------------- vector env
+@pytest.mark.slow
 def test_vector_env_shapes_autoreset_and_masks(venv):
     obs, infos = venv.reset(seed=0)
     assert obs.shape == (N, 30, 40, 1) and obs.dtype == np.uint8

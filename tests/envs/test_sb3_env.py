@@ -138,6 +138,7 @@ def test_ppo_learns_on_frequency_env(venv):
     assert any(not th.equal(a, b) for a, b in zip(before, model.policy.parameters()))
 
 
+@pytest.mark.slow
 def test_ppo_runs_on_multidiscrete_env():
     v = VecMonitor(make_sb3_vec_env("favbot/FAVbotDuration-v0", N, seed=0, **BATCH_KW))
     assert v.action_space == spaces.MultiDiscrete([100, 50])

@@ -3,6 +3,7 @@
 import jax
 import jax.numpy as jnp
 import numpy as np
+import pytest
 
 from favbot_rl.envs.config import EnvConfig
 from favbot_rl.envs.core import FavbotEnv
@@ -29,6 +30,7 @@ def test_default_caps():
     assert default_reset_caps(1) == ()
 
 
+@pytest.mark.slow
 def test_compacted_resets_match_drawing_for_every_env_bitwise():
     # short, jittery control cycles: episodes time out at different steps, so steps see
     # 0, 1, 2 and more finished envs (every branch of the switch)

@@ -104,6 +104,7 @@ def test_numpy_twin_parity_noisy_drive(params):
         np.testing.assert_allclose(np.asarray(pose32), ref_pose, rtol=1e-3, atol=1e-3)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("freq", [5.0, 9.0, 57.0])
 def test_a_drive_has_the_same_distribution_however_it_is_cut(params, freq):
     """4 s at one frequency as 1 piece or as 8: the end pose's mean and spread agree (4000
@@ -197,6 +198,7 @@ def test_vmap_over_parameter_sets(params, cfg):
     assert float(jnp.std(tabs[:, 8, 0])) > 0  # the robots differ
 
 
+@pytest.mark.slow
 def test_grad_through_the_sweep(params):
     def loss(p):
         return jnp.sum(model.twist_table(p) ** 2)
