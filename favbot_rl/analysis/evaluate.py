@@ -34,6 +34,7 @@ from favbot_rl.control.table import Controller, modes_of_classes, table_actions,
 from favbot_rl.envs.config import EnvConfig, ScenarioConfig
 from favbot_rl.envs.core import FavbotEnv
 from favbot_rl.envs.wrappers import select_envs
+from favbot_rl.physics.dynamics import model_version
 
 SCENARIO_GROUP = "scenario"
 
@@ -265,7 +266,7 @@ def evaluate(controller: Controller | str, table: ActuationTable | str, episodes
     fn = _cached_rollout(env, generator, controller, episodes, t_max, record_frames)
     ro = fn(jax.random.PRNGKey(seed), jnp.asarray(actions), controller.params, env.default_params)
     ro = Rollout(*[None if x is None else np.asarray(x) for x in ro])
-    metrics = {"controller": controller.name, "seed": seed,
+    metrics = {"controller": controller.name, "seed": seed, "model": model_version(*env.robot_cfgs),
                "actuation": table.to_dict() if controller.act is None else "policy (no table)",
                "scenario": to_dict(sc) if generator is None else "custom generator",
                "max_cycles": t_max, **summarize(episode_stats(ro))}

@@ -11,6 +11,8 @@ paper does not print):
 * the continuous response on a ``grid_khz`` grid, not only at the commanded frequencies:
   no speed above ``cap`` x 6.9 cm/s and no turn rate above ``cap`` x 0.19 rad/s anywhere,
   and stillness inside the no-motion bands;
+* the two magnitudes the paper prints (v at 9 kHz, omega at 59 kHz) as strong hinges on
+  the noise-free response: without them a still robot is the cheapest way to meet the caps;
 * margins on the maxima the paper states (9 kHz fastest by ``v_margin``, 59 kHz the
   fastest turn by ``w_margin``, 5 kHz the straightest) and on the signs and radii of the
   stated turns;
@@ -150,13 +152,16 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
         tab = twists(table, p, d)
         tw = twists(grid, p, d)
         prior = jnp.mean((jnp.log(p.mode_calib) / spec.calib_sigma) ** 2)
+        # the paper's two printed magnitudes, noise-free, inside half their stated spread
+        printed = (_hinge((jnp.abs(_speed(tab[paper.V_MAX_KHZ - 1]) - paper.V_MAX_CM_S) - 0.2) / 0.2)
+                   + _hinge((jnp.abs(tab[paper.W_MAX_KHZ - 1, 2] - paper.W_MAX_RAD_S) - 0.01) / 0.01))
         # the facts and caps come in gradually (``ramp`` 0 -> 1 over the first half of the fit)
         parts = {"fit": fit, "friction": 100.0 * jnp.mean(friction ** 2), "dead_grid": 100.0 * dead,
                  "bounce": 10.0 * jnp.mean(bounce ** 2), "facts": ramp * 0.5 * _fact_hinges(tab, spec),
                  "facts_perturbed": ramp * 0.1 * jnp.mean(facts_r),
                  "caps": ramp * 5.0 * _caps(_speed(tw), tw[:, 2], spec),
                  "caps_perturbed": ramp * 1.0 * jnp.mean(caps_r), "calib_prior": 1e-2 * prior,
-                 "q_pull": spec.q_pull * jnp.mean(jnp.log(p.mode_q))}
+                 "q_pull": spec.q_pull * jnp.mean(jnp.log(p.mode_q)), "printed": 10.0 * printed}
         return parts if terms else sum(parts.values())
     return loss
 

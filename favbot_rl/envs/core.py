@@ -89,7 +89,7 @@ class FavbotEnv(Env):
     >>> env = FavbotEnv()
     >>> state = jax.jit(env.reset)(jax.random.PRNGKey(0))
     >>> state = jax.jit(env.step)(state, jnp.int32(4))   # 5 kHz for 1 s, then look
-    >>> state.obs.shape, state.obs.dtype, float(state.metrics["time_s"]) > 4.5
+    >>> state.obs.shape, state.obs.dtype, float(state.metrics["time_s"]) > 4.0   # 1 s + vision (3.59 +- 0.12 s)
     ((30, 40), dtype('uint8'), True)
     >>> slow = env.default_params.replace(vision_s=jnp.float32(10.0))   # traced: no recompile
     >>> float(jax.jit(env.step)(jax.jit(env.reset)(jax.random.PRNGKey(0), slow), 4).metrics["time_s"]) > 10
@@ -232,7 +232,7 @@ class FavbotEnv(Env):
                                               sim.derived, draws)
         touched, t_hit, at_hit = dynamics.first_hit(path, star, prm.success_radius_cm)
         success = touched & (sim.time >= sim.move_times[-1])
-        pose = jnp.where(touched & self.static.card, at_hit, end)
+        pose = jnp.where(success | (touched & self.static.card), at_hit, end)   # the mission ends there
         driven = jnp.where(success, t_hit, dur)
         vision = jnp.where(success, 0.0, jnp.maximum(0.0, prm.vision_s + prm.vision_std_s * z_vis))
         ns = dynamics.idle(ns, z_idle, vision, sim.robot)

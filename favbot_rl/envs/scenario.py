@@ -63,7 +63,8 @@ def make_generator(moves: int = 0) -> Generator:
         times = sp.move_every_s * jnp.arange(moves + 1, dtype=jnp.float32)
         k_pick, k_scale, k_robot = jax.random.split(k_robot, 3)
         n = jax.tree_util.tree_leaves(params.robots)[0].shape[0]
-        nominal = jax.tree_util.tree_map(lambda x: x[jax.random.randint(k_pick, (), 0, n)], params.robots)
+        pick = jax.random.randint(k_pick, (), 0, n)
+        nominal = jax.tree_util.tree_map(lambda x: x[pick], params.robots)
         lo, hi = sp.f0_scale_range[0], sp.f0_scale_range[1]
         nominal = nominal.replace(f0_scale=nominal.f0_scale * (lo + (hi - lo) * jax.random.uniform(k_scale)))
         bot = dynamics.perturb(k_robot, nominal, sp.robot_randomization)

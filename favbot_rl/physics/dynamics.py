@@ -31,12 +31,15 @@ path comes back as arcs (``Path``) so that the env can test where it passed
 
 from __future__ import annotations
 
+import hashlib
+import json
 from typing import NamedTuple
 
 import jax
 import jax.numpy as jnp
 from flax import struct
 
+from favbot_rl.config import to_dict
 from favbot_rl.physics import model
 from favbot_rl.physics.params import RobotParams
 
@@ -45,6 +48,19 @@ N_CONTACT_NORMALS = 6  # per actuation start: resonance jitter x3, friction jitt
 #: kicks drawn per piece at most when the pieces are 1/30-s video frames (the sweep, replays)
 FRAME_KICK_SLOTS = 3
 _EPS = 1e-9
+
+#: the revision of this module's processes: bump it when a change moves any result
+#: (2: step-size-free drives: OU integrals, Poisson kicks as exact arcs, per-actuation contacts)
+DYNAMICS_REVISION = 2
+
+
+def model_version(*robots) -> str:
+    """The name of the model a result was produced on: this module's revision and a hash of
+    every robot config in play (``RobotConfig``s), e.g. ``dynamics-2/favbot@3fa9c1e2d0``."""
+    names = "+".join(r.name for r in robots)
+    blob = json.dumps([to_dict(r) for r in robots], sort_keys=True, default=str).encode()
+    return f"dynamics-{DYNAMICS_REVISION}/{names}@{hashlib.sha256(blob).hexdigest()[:10]}"
+
 
 
 @struct.dataclass
@@ -173,12 +189,16 @@ def _piece(pose, x, tw, bounce, h, p: RobotParams, zn, gaps, kicks):
     op = jnp.maximum(h + integral, 0.0)                    # operational duration, integral of m dt
     speed = jnp.sqrt(tw[0] ** 2 + tw[1] ** 2)
     # KICKS: a Poisson process in operational time, rate per cm travelled + per unit of bounce
-    lam = n.kick_rate_per_cm * speed + n.bounce_kick_rate * bounce
+    lam_roll, lam_bounce = n.kick_rate_per_cm * speed, n.bounce_kick_rate * bounce
+    lam = lam_roll + lam_bounce
+    # one jump size for the merged process, with its variance rate (lam x size^2) exact
+    size = jnp.sqrt((lam_roll * n.kick_sigma_rad ** 2 + lam_bounce * n.bounce_kick_sigma_rad ** 2)
+                    / jnp.maximum(lam, _EPS))
     times = jnp.cumsum(gaps) / jnp.maximum(lam, _EPS)
     active = times < op
     u = jnp.concatenate([jnp.zeros((1,), op.dtype), jnp.minimum(times, op)])   # (K + 1,) arc starts
     g = jnp.concatenate([u[1:], op[None]]) - u
-    kappa = jnp.where(active, n.kick_sigma_rad * kicks, 0.0)
+    kappa = jnp.where(active, size * kicks, 0.0)
     turned = jnp.concatenate([jnp.zeros((1,), op.dtype), jnp.cumsum(kappa)])
     th = pose[2] + tw[2] * u + turned                       # heading at each arc's start
     dx_b, dy_b = arc_displacement(tw, g)
@@ -306,9 +326,13 @@ def _arc_entry(start, tw, g, point, radius):
 def first_hit(path: Path, point, radius):
     """Where a drive first came within ``radius`` of ``point`` (x, y): ``(hit, t, pose)`` with
     ``t`` the physical time from the drive's start and ``pose`` the robot's pose there."""
-    # the drift moves the arc's end; close enough to test the arc itself, shifted linearly
-    hit, u = jax.vmap(_arc_entry, in_axes=(0, 0, 0, None, None))(path.start, path.twist, path.length,
-                                                                 jnp.asarray(point)[:2], radius)
+    # the drift shifts each arc linearly in u: test the arc against the point moved back by
+    # the drift at the drift-free entry, once (the error left is second order, ~1e-3 cm)
+    entry = jax.vmap(_arc_entry, in_axes=(0, 0, 0, 0, None))
+    xy = jnp.broadcast_to(jnp.asarray(point)[:2], path.drift.shape)
+    hit0, u0 = entry(path.start, path.twist, path.length, xy, radius)
+    u0 = jnp.where(hit0, u0, 0.0)
+    hit, u = entry(path.start, path.twist, path.length, xy - path.drift * u0[:, None], radius)
     t = jnp.where(hit, path.t0 + u * path.rate, jnp.inf)
     k = jnp.argmin(t)
     pose = se2_step(path.start[k], path.twist[k], u[k])

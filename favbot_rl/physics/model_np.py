@@ -131,14 +131,17 @@ def integrate(pose, noise, freq_khz, h, start, p, normals, gaps, kicks, contacts
         speed_x, integral = ou_with_integral(speed_x, zn[0], zn[1], h[i], n.speed_tau_s, n.speed_sigma)
         op = max(h[i] + integral, 0.0)
         speed = np.hypot(tw[0], tw[1])
-        lam = n.kick_rate_per_cm * speed + n.bounce_kick_rate * bounce
+        lam_roll, lam_bounce = n.kick_rate_per_cm * speed, n.bounce_kick_rate * bounce
+        lam = lam_roll + lam_bounce
+        size = np.sqrt((lam_roll * n.kick_sigma_rad ** 2 + lam_bounce * n.bounce_kick_sigma_rad ** 2)
+                       / max(lam, 1e-9))
         th0 = pose[2]
         x, y, th, u = pose[0], pose[1], pose[2], 0.0
-        for gap, size in zip(np.cumsum(zg) / max(lam, 1e-9), zk):   # arcs between kicks
+        for gap, jump in zip(np.cumsum(zg) / max(lam, 1e-9), zk):   # arcs between kicks
             if gap >= op:
                 break
             x, y, th = se2_step((x, y, th), tw, gap - u)
-            th, u = th + n.kick_sigma_rad * size, gap
+            th, u = th + size * jump, gap
         x, y, th = se2_step((x, y, th), tw, op - u)
         du = n.heading_diffusion * speed
         w_end = np.sqrt(du * op) * zn[2]

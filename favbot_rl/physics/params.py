@@ -105,7 +105,8 @@ class NoiseConfig:
     heading_diffusion: float = 1e-4  # rad^2 per cm travelled
     kick_rate_per_cm: float = 0.01   # heading jumps per cm travelled (small obstacles)
     kick_sigma_rad: float = 0.08     # size of a heading jump
-    bounce_kick_rate: float = 10.0   # heading jumps per second per unit of contact bounce
+    bounce_kick_rate: float = 1.0    # heading jumps per second per unit of contact bounce
+    bounce_kick_sigma_rad: float = 0.25  # size of a bounce jump (rare and large: the erratic modes)
 
     def __post_init__(self):
         for f in dataclasses.fields(self):
@@ -207,6 +208,7 @@ class NoiseParams:
     kick_rate_per_cm: jnp.ndarray
     kick_sigma_rad: jnp.ndarray
     bounce_kick_rate: jnp.ndarray
+    bounce_kick_sigma_rad: jnp.ndarray
 
     @classmethod
     def from_config(cls, n: NoiseConfig) -> "NoiseParams":

@@ -59,7 +59,8 @@ def test_metrics_keys_and_sanity(static_set1):
     if sr["successes"]:
         t = ro.time_s[np.arange(N), ro.cycles][ro.success]
         assert m["mission_time_s"]["mean"] == pytest.approx(t.mean(), rel=1e-5)
-        assert (ro.distance_cm[np.arange(N), ro.cycles][ro.success] < 4.0).all()
+        # the mission ends where the robot's path enters the success disc
+        assert (ro.distance_cm[np.arange(N), ro.cycles][ro.success] <= 4.0 + 1e-2).all()
 
 
 def test_same_seed_same_metrics_other_seed_differs(static_set1):

@@ -161,8 +161,8 @@ def test_reaching_the_star_terminates_with_bonus(env):
 @pytest.mark.parametrize("mode", ["upright", "floor"])
 def test_a_drive_through_the_star_reaches_it(env, tmp_path, mode):
     """Success is tested along the whole drive: 5 kHz for 5 s passes a star 10 cm ahead (the
-    robot would end ~17 cm on). An upright card stops the robot at the success radius; a
-    floor star is driven over. The mission ends when the radius is entered: no vision pause."""
+    robot would end ~17 cm on). The mission ends when the radius is entered, there: no
+    vision pause."""
     cfgio.save(dataclasses.replace(camera.load_camera("default"), mode=mode), tmp_path / "cam.yaml")
     gen = fixed_scenario([0.0, 0.0, 0.0], [10.0, 0.0, np.pi], env.nominal)
     e = FavbotEnv(EnvConfig(action_mode="duration", camera=str(tmp_path / "cam.yaml")), generator=gen)
@@ -172,11 +172,10 @@ def test_a_drive_through_the_star_reaches_it(env, tmp_path, mode):
     assert float(s1.metrics["touched"]) == 1.0
     t = float(s1.metrics["time_s"])
     assert 0.5 < t < 5.0                                            # inside the drive, no vision
-    dist = float(s1.metrics["distance_cm"])
-    if mode == "upright":
-        assert dist == pytest.approx(e.cfg.success_radius_cm, abs=0.3)
-    else:
-        assert float(s1.pipeline_state.pose[0]) > 12.0                 # drove on over it
+    # the mission ends where the path enters the radius (a floor star is driven over only
+    # when it is not the mission's end: a moving star before its last placement)
+    assert float(s1.metrics["distance_cm"]) == pytest.approx(e.cfg.success_radius_cm, abs=1e-3)
+    assert float(s1.pipeline_state.pose[0]) == pytest.approx(10.0 - e.cfg.success_radius_cm, abs=0.3)
     # the same drive, but checked only at its end, would have missed: it ends past the radius
     far = FavbotEnv(EnvConfig(action_mode="duration"), generator=fixed_scenario(
         [0.0, 0.0, 0.0], [60.0, 0.0, np.pi], env.nominal))

@@ -177,7 +177,8 @@ def test_bad_values_are_named_with_the_choices():
         EnvConfig(action_mode="mode")
     with pytest.raises(ConfigError, match=r"modes_table 'set9'.*set1.*set2"):
         EnvConfig(action_mode="modes", modes_table="set9")
-    EnvConfig(modes_table="set9")   # only read with action_mode modes
+    with pytest.raises(ConfigError, match=r"modes_table 'set9'"):  # the env params carry it always
+        EnvConfig(modes_table="set9")
     with pytest.raises(ConfigError, match="observation"):
         gym.make("favbot/FAVbot-v0", observation="frame")
     from favbot_rl.agents.config import PPOConfig

@@ -12,7 +12,7 @@ from favbot_rl.envs.wrappers import AutoReset, default_reset_caps
 N = 16
 
 
-def _rollout(env, caps, steps=14, seed=3):
+def _rollout(env, caps, steps=14, seed=0):
     wrapped = AutoReset(env, N, reset_caps=caps)
     state = jax.jit(wrapped.reset)(jax.random.PRNGKey(seed))
     step = jax.jit(wrapped.step)

@@ -153,6 +153,11 @@ speed_scale_cm_s: 16.20094
 tilt_drift_cm_s_per_deg: 0.3
 substrate: glass
 noise:
+  # this robot's modes were fitted without manufacturing tolerances (see issue 12):
+  # bristle lengths, diameters and tilts are not randomised for it
+  length_rel_sigma: 0.0
+  diameter_rel_sigma: 0.0
+  bristle_tilt_sigma_deg: 0.0
   f0_global_sigma: 0.001
   f0_mode_sigma: 0.001
   q_log_sigma: 0.03
@@ -167,7 +172,8 @@ noise:
   heading_diffusion: 0.0001
   kick_rate_per_cm: 0.01
   kick_sigma_rad: 0.08
-  bounce_kick_rate: 10.0
+  bounce_kick_rate: 1.0
+  bounce_kick_sigma_rad: 0.25
 electrical:               # paper Table III; the piezo's drive voltage is voltage_v above
   battery_v: 3.7
   battery_mah: 40.0

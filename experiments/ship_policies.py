@@ -1,0 +1,103 @@
+"""Train, select and ship the learned policies (``favbot_rl/data/policies/``).
+
+    JAX_PLATFORMS=cpu python experiments/ship_policies.py [--kinds ppo-freq ppo-freq-duration]
+        [--seeds 0 1 2] [--runs runs/ship] [--last 5]
+
+For each kind and training seed: ``favbot-rl train`` with the kind's config (``KINDS``);
+of the run's last ``--last`` checkpoints, the one kept is the best on 300 validation
+episodes (seed 5000, static scenario): success >= 0.995 (else the highest success), then
+the shortest mission time. It is written with ``control.learned.export_policy`` as
+``KIND`` (seed 0) or ``KIND-seedS``, with ``info.json`` holding how it was trained and
+chosen, the model version, and a held-out evaluation (1000 episodes, seed 1000) beside
+Set 1 on the same episodes. A run directory that already finished is not retrained.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from favbot_rl.analysis.evaluate import evaluate
+from favbot_rl.cli import main as cli
+from favbot_rl.control.learned import POLICY_ROOT, export_policy, load_policy, policy_controller
+
+#: kind -> (description, train config, extra train arguments)
+KINDS = {
+    "ppo-freq": ("PPO, frequency-only head (favbot/FAVbot-v0, fixed 1.0 s actuation), trained on the "
+                 "static scenario; greedy", "static_freq_fast", ["--timesteps", "1638400"]),
+    "ppo-freq-duration": ("PPO, frequency + duration heads (favbot/FAVbotDuration-v0), trained on the "
+                          "static scenario; greedy", "static_duration_fast", []),
+}
+VALIDATION = dict(episodes=300, seed=5000, scenario="static")
+HELD_OUT = dict(episodes=1000, seed=1000, scenario="static")
+
+
+def _brief(m: dict) -> dict:
+    return {"success_rate": m["success_rate"]["mean"], "success_ci95": m["success_rate"]["ci95"],
+            "mission_time_s": m["mission_time_s"]["mean"], "mission_time_ci95": m["mission_time_s"]["ci95"],
+            "energy_j": m["energy_j"]["mean"], "cycles": m["cycles"]["mean"], "model": m["model"]}
+
+
+def select(run: Path, last: int) -> tuple[Path, list[dict]]:
+    """The run's checkpoint to ship, and every candidate's validation numbers."""
+    ckpts = sorted((run / "checkpoints").glob("ckpt_*.npz"))[-last:]
+    ctrl, _ = policy_controller(ckpts[0])        # one compile: later checkpoints swap params only
+    rows = []
+    for ck in ckpts:
+        c = ctrl._replace(params=load_policy(ck).params, name=f"policy:{ck.stem}")
+        m = evaluate(c, "set1", VALIDATION["episodes"], VALIDATION["seed"], VALIDATION["scenario"],
+                     load_policy(ck).env_cfg)
+        rows.append({"checkpoint": ck.stem, "success": m["success_rate"]["mean"],
+                     "mission_time_s": m["mission_time_s"]["mean"]})
+        print(f"  {ck.stem}: success {rows[-1]['success']:.3f}, time {rows[-1]['mission_time_s']:.1f} s", flush=True)
+    ok = [r for r in rows if r["success"] >= 0.995] or [max(rows, key=lambda r: r["success"])]
+    best = min(ok, key=lambda r: r["mission_time_s"])
+    return run / "checkpoints" / f"{best['checkpoint']}.npz", rows
+
+
+def ship(kind: str, seed: int, runs: Path, last: int) -> dict:
+    description, config, extra = KINDS[kind]
+    run = runs / f"{kind}-seed{seed}"
+    train_cmd = ["train", "--config", config, "--seed", str(seed), "--out", str(run), *extra]
+    if not (run / "metrics.json").exists():
+        t0 = time.perf_counter()
+        if cli(train_cmd) != 0:
+            raise SystemExit(f"training {run} failed")
+        print(f"{kind} seed {seed}: trained in {time.perf_counter() - t0:.0f} s", flush=True)
+    ckpt, candidates = select(run, last)
+    name = kind if seed == 0 else f"{kind}-seed{seed}"
+    ctrl, pol = policy_controller(ckpt)
+    held = evaluate(ctrl, "set1", HELD_OUT["episodes"], HELD_OUT["seed"], HELD_OUT["scenario"], pol.env_cfg)
+    set1 = evaluate("table", "set1", HELD_OUT["episodes"], HELD_OUT["seed"], HELD_OUT["scenario"])
+    info = {"description": description, "kind": kind, "train_seed": seed, "model": held["model"],
+            "trained_with": " ".join(["favbot-rl train --config", config, "--seed", str(seed), "--out RUN", *extra]),
+            "checkpoint": ckpt.stem,
+            "checkpoint_selection": f"of the last {last} checkpoints, on {VALIDATION['episodes']} validation "
+                                    f"episodes (seed {VALIDATION['seed']}): success >= 0.995 (else the highest), "
+                                    "then the shortest mission time",
+            "validation": candidates,
+            "held_out_evaluation": {
+                "command": f"favbot-rl evaluate --controller policy --policy {name} --episodes "
+                           f"{HELD_OUT['episodes']} --seed {HELD_OUT['seed']} --scenario static --out OUT",
+                **HELD_OUT, "policy": _brief(held), "set1_same_episodes": _brief(set1)}}
+    export_policy(ckpt, POLICY_ROOT / name, info)
+    print(f"shipped {name} ({ckpt.stem}): success {held['success_rate']['mean']:.3f}, "
+          f"{held['mission_time_s']['mean']:.1f} s vs Set 1 {set1['mission_time_s']['mean']:.1f} s", flush=True)
+    return info
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--kinds", nargs="+", default=list(KINDS), choices=list(KINDS))
+    ap.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
+    ap.add_argument("--runs", default="runs/ship")
+    ap.add_argument("--last", type=int, default=5)
+    args = ap.parse_args(argv)
+    for kind in args.kinds:
+        for seed in args.seeds:
+            ship(kind, seed, Path(args.runs), args.last)
+
+
+if __name__ == "__main__":
+    main()
