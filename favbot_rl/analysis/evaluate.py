@@ -198,14 +198,25 @@ def episode_stats(ro: Rollout) -> dict[str, np.ndarray]:
             "placements_reached": reached.mean(axis=1)}
 
 
-def summarize(ep: dict[str, np.ndarray]) -> dict:
-    """The metrics dict of per-episode quantities (``episode_stats``)."""
+def time_with_failures(ep: dict[str, np.ndarray], max_time_s: float) -> np.ndarray:
+    """Per-episode mission time with every failed episode (time limit, battery, cycle cap)
+    counted at the time limit ``max_time_s``: a failure-aware mission time."""
+    return np.where(ep["success"], ep["time_s"], float(max_time_s))
+
+
+def summarize(ep: dict[str, np.ndarray], max_time_s: float | None = None) -> dict:
+    """The metrics dict of per-episode quantities (``episode_stats``); with ``max_time_s``
+    also ``time_with_failures_s`` (failures counted at that time limit)."""
     n = int(ep["success"].size)
     k = int(ep["success"].sum())
+    twf = {} if max_time_s is None else {"time_with_failures_s": {
+        **mean_ci(time_with_failures(ep, max_time_s)),
+        "over": f"every episode, failures counted at the time limit ({float(max_time_s):g} s)"}}
     return {
         "episodes": n,
         "success_rate": {"mean": k / n, "ci95": wilson_ci(k, n), "n": n, "successes": k},
         "mission_time_s": {**mean_ci(ep["time_s"][ep["success"]]), "over": "successful episodes"},
+        **twf,
         "energy_j": mean_ci(ep["energy_j"]),
         "cycles": mean_ci(ep["cycles"]),
         "search_cycles": mean_ci(ep["search_cycles"]),
@@ -217,7 +228,8 @@ def summarize(ep: dict[str, np.ndarray]) -> dict:
         "truncated": int((ep["done"] & ~ep["success"]).sum()),
         "cycle_cap_hit": int((~ep["done"]).sum()),
         "ci_method": "success_rate: Wilson score 95 %; others: Student-t 95 % CI of the mean "
-                     "over episodes (mission_time_s over successful episodes only)",
+                     "over episodes (mission_time_s over successful episodes only; "
+                     "time_with_failures_s over every episode, failures at the time limit)",
     }
 
 
@@ -268,5 +280,5 @@ def evaluate(controller: Controller | str, table: ActuationTable | str, episodes
     metrics = {"controller": controller.name, "seed": seed,
                "actuation": table.to_dict() if controller.act is None else "policy (no table)",
                "scenario": to_dict(sc) if generator is None else "custom generator",
-               "max_cycles": t_max, **summarize(episode_stats(ro))}
+               "max_cycles": t_max, **summarize(episode_stats(ro), env_cfg.max_time_s)}
     return (metrics, ro) if return_rollout else metrics

@@ -1,6 +1,10 @@
 """``favbot-rl evaluate``: a controller in closed loop, N episodes batched: the paper's
-fixed table (CNN or oracle classes), or a learned policy (``--controller policy --policy
-NAME|PATH``: a shipped policy, ``favbot-rl policies``, or a ``favbot-rl train`` run directory)."""
+fixed table (CNN or oracle classes), the random baseline, or a learned policy (``--controller policy --policy
+NAME|PATH``: a shipped policy, ``favbot-rl policies``, or a ``favbot-rl train`` run directory).
+
+``--set KEY=VALUE`` (repeatable) changes the env, scenario, robot or camera of the evaluation
+(``favbot_rl.analysis.overrides``): ``--set robot.f0_scale=0.95``, ``--set
+robot.substrate=teflon``, ``--set env.scenario.distance_cm=[60,90]``, ``--set env.max_time_s=120``."""
 
 from __future__ import annotations
 
@@ -13,7 +17,7 @@ def register(sub) -> None:
                                         "episodes, write metrics.json")
     p.add_argument("--controller", default="table",
                    help="table (CNN + table, the paper's) | oracle (true class + table) | "
-                        "policy (a learned policy, --policy)")
+                        "random (uniform frequency and duration) | policy (a learned policy, --policy)")
     p.add_argument("--policy", default=None, metavar="NAME|PATH",
                    help="with --controller policy: a shipped policy name (favbot-rl policies) or "
                         "a run directory of favbot-rl train (its latest checkpoint)")
@@ -23,6 +27,10 @@ def register(sub) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--scenario", default="static",
                    help="static | moving | a ScenarioConfig YAML path (configs/scenario/)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="sets",
+                   help="override (repeatable): env.<field>, env.scenario.<field>, robot.<field>, "
+                        "robot.f0_scale, camera.<field>; e.g. robot.f0_scale=0.95, "
+                        "env.scenario.distance_cm=[60,90]")
     p.add_argument("--out", required=True, type=Path, help="output directory")
     p.set_defaults(func=run)
 
@@ -38,6 +46,8 @@ def _fmt(stat: dict, digits: int = 1) -> str:
 def run(args) -> int:
     from favbot_rl.actuation import load_table
     from favbot_rl.analysis.evaluate import evaluate, load_scenario
+    from favbot_rl.analysis.overrides import apply_overrides
+    from favbot_rl.envs.config import EnvConfig
     from favbot_rl.control.registry import make_controller
     from favbot_rl.io import atomic_write_json
 
@@ -66,19 +76,23 @@ def run(args) -> int:
         controller = make_controller(args.controller)   # ValueError lists the valid names
     table = load_table(args.actuation)               # ConfigError (a ValueError) lists set1, set2
     scenario = load_scenario(args.scenario)
+    # ConfigError (a ValueError) names a bad key and the valid ones
+    env_cfg, scenario = apply_overrides(env_cfg or EnvConfig(), scenario, args.sets, args.out / "derived")
     t0 = time.perf_counter()
     metrics = evaluate(controller, table, args.episodes, args.seed, scenario, env_cfg)
     metrics.update(extra)
     metrics["wall_s_incl_compile"] = time.perf_counter() - t0
     metrics["actuation_name"] = str(args.actuation) if args.controller != "policy" else None
     metrics["scenario_name"] = str(args.scenario)
+    metrics["overrides"] = list(args.sets)
     path = atomic_write_json(args.out / "metrics.json", metrics)
     sr = metrics["success_rate"]
     what = controller.name if args.controller == "policy" else f"{args.controller} / {args.actuation}"
     print(f"evaluate {what} / {args.scenario}: {args.episodes} episodes "
           f"in {metrics['wall_s_incl_compile']:.1f} s (incl. compile) -> {path}")
     print(f"  success {sr['mean']:.3f} [{sr['ci95'][0]:.3f}, {sr['ci95'][1]:.3f}]; mission time "
-          f"{_fmt(metrics['mission_time_s'])} s; energy {_fmt(metrics['energy_j'])} J; cycles "
+          f"{_fmt(metrics['mission_time_s'])} s (failures at the limit: "
+          f"{_fmt(metrics['time_with_failures_s'])} s); energy {_fmt(metrics['energy_j'])} J; cycles "
           f"{_fmt(metrics['cycles'])} (search {_fmt(metrics['search_cycles'])}); turn reversals "
           f"{_fmt(metrics['turn_reversals_per_episode'], 2)}; final distance "
           f"{_fmt(metrics['final_distance_cm'])} cm")

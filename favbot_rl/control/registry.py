@@ -1,5 +1,5 @@
-"""Controllers by name: the paper's table (CNN + table), the oracle (true class + table), and
-learned policies (``favbot_rl.control.learned``)."""
+"""Controllers by name: the paper's table (CNN + table), the oracle (true class + table), the
+random baseline (``favbot_rl.control.uniform``) and learned policies (``favbot_rl.control.learned``)."""
 
 from __future__ import annotations
 
@@ -7,14 +7,16 @@ from typing import Any
 
 from favbot_rl.control.learned import policy_controller, shipped_policies
 from favbot_rl.control.table import Controller, cnn_classify, oracle_classify
+from favbot_rl.control.uniform import random_controller
 from favbot_rl.vision import cnn_jax
 
 #: controller names the CLI and ``evaluate`` accept.
-CONTROLLERS = ("table", "oracle", "policy")
+CONTROLLERS = ("table", "oracle", "random", "policy")
 
 
 def make_controller(name: str, params: Any = None, policy: str | None = None) -> Controller:
-    """``"table"`` (CNN; ``params`` default: the shipped weights), ``"oracle"``, or
+    """``"table"`` (CNN; ``params`` default: the shipped weights), ``"oracle"``, ``"random"``
+    (uniform frequency and duration every cycle), or
     ``"policy"`` with ``policy`` a shipped policy name or a run directory
     (``favbot_rl.control.learned``)."""
     if name == "table":
@@ -23,6 +25,8 @@ def make_controller(name: str, params: Any = None, policy: str | None = None) ->
         return Controller("table", cnn_classify, params)
     if name == "oracle":
         return Controller("oracle", oracle_classify, None)
+    if name == "random":
+        return random_controller()
     if name == "policy":
         if policy is None:
             raise ValueError("controller 'policy' needs a policy (--policy NAME|PATH); shipped "
