@@ -20,6 +20,9 @@ COMMANDS = {
     "policies": "favbot_rl.cli.policies",
     "compare": "favbot_rl.cli.compare",
     "ablate": "favbot_rl.cli.ablate",
+    "make-table": "favbot_rl.cli.make_table",
+    "tune-table": "favbot_rl.cli.tune_table",
+    "benchmark": "favbot_rl.cli.benchmark",
 }
 
 
