@@ -4,7 +4,7 @@ Set 2 as the first trials, objective the mean time with failures counted at the 
 Writes the table YAML (usable as ``--actuation TABLE.yaml`` / a benchmark table) and, beside
 it, ``TABLE.trials.json`` (every trial's table and score).
 
-    favbot-rl tune-table --out favbot_rl/configs/actuation/tuned.yaml --budget 150 --seed 0
+    favbot-rl tune-table --out favbot_rl/configs/actuation/tuned.yaml --budget 300 --seed 0
     favbot-rl tune-table --out tuned_f0-5.yaml --set robot.f0_scale=0.95   # tuned on another robot
 """
 
@@ -20,7 +20,7 @@ def register(sub) -> None:
                                           "validation episodes (optuna TPE), write the table")
     p.add_argument("--out", required=True, type=Path, help="the table YAML to write")
     p.add_argument("--robot", default=None, help="robot config name or YAML path (default: the task's)")
-    p.add_argument("--budget", type=int, default=150, help="optuna trials (default 150)")
+    p.add_argument("--budget", type=int, default=300, help="optuna trials (default 300)")
     p.add_argument("--seed", type=int, default=0, help="sampler seed (same seed -> same table)")
     p.add_argument("--episodes", type=int, default=200, help="validation episodes per task and trial")
     p.add_argument("--val-seed", type=int, default=DEFAULT_VAL_SEED,
@@ -52,7 +52,7 @@ def run(args) -> int:
         if i % 10 == 0 or i < 2:
             print(f"  trial {i}: {value:.1f} s ({time.perf_counter() - t0:.0f} s)", flush=True)
     res = tune_table(args.budget, args.seed, args.episodes, args.val_seed, tasks, sets, args.controller,
-                     derived_dir=args.out.parent / "derived", progress=progress)
+                     progress=progress)
     cmd = (f"favbot-rl tune-table --out {args.out} --budget {args.budget} --seed {args.seed} --episodes "
            f"{args.episodes} --val-seed {args.val_seed} --controller {args.controller}"
            + "".join(f" --task {t}" for t in tasks) + (f" --robot {args.robot}" if args.robot else "")
