@@ -2,8 +2,9 @@
 pairs searched on validation episodes (``favbot-rl tune-table``), the baseline a learned
 policy must beat.
 
-Search: optuna's TPE sampler (seeded, trials run one after another, so a seed gives the same
-table), over every mode's frequency (integer 1..100 kHz) and duration (0.1..5.0 s in 0.1 s,
+Search: optuna's multivariate TPE sampler (seeded, trials run one after another, so a seed
+gives the same table; multivariate because the pairs interact: a longer SEARCH wants a
+different STRAIGHT), over every mode's frequency (integer 1..100 kHz) and duration (0.1..5.0 s in 0.1 s,
 the env's duration actions), ``budget`` trials; Set 1 and Set 2 are the first two trials, so
 the result is never worse than the paper's tables on the validation episodes. Objective: the
 mean time with failures counted at the time limit (``time_with_failures_s``) over the
@@ -98,8 +99,11 @@ def tune_table(budget: int = 100, seed: int = 0, episodes: int = 200, val_seed: 
             progress(trial.number, value, table)
         return value
 
+    import warnings
+
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=min(10, budget))
+    warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
+    sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=min(20, budget), multivariate=True)
     study = optuna.create_study(direction="minimize", sampler=sampler)
     for name in START_TABLES[:budget]:
         study.enqueue_trial(_params_of(load_table(name)))
