@@ -299,7 +299,8 @@ def markdown(rows: list[dict], extra: dict, meta: dict, reference: str | None) -
 
 # ---------------------------------------------------------------- RUN
 
-def run_benchmark(cfg: BenchmarkConfig, out: str | Path, jobs: int = 1, progress=print) -> dict:
+def run_benchmark(cfg: BenchmarkConfig, out: str | Path, jobs: int = 1, progress=print,
+                  command: str | None = None) -> dict:
     """Evaluate everything; write ``leaderboard.json`` (rows only: the same seed gives the
     same file), ``leaderboard.md``, ``leaderboard.png``, ``details.json`` (per policy and test
     set) and ``meta.json`` (configs, timings). Returns ``{"rows", "results", "meta"}``."""
@@ -336,7 +337,7 @@ def run_benchmark(cfg: BenchmarkConfig, out: str | Path, jobs: int = 1, progress
     reference = next((n for n, k in kinds.items() if k == "tuned_table"), None)
     meta = {"episodes": cfg.episodes, "seed": cfg.seed, "config": to_dict(cfg), "jobs": jobs,
             "wall_s": time.perf_counter() - t0, "unit_wall_s": walls, "reference": reference,
-            "command": f"favbot-rl benchmark --out {out} --episodes {cfg.episodes} --seed {cfg.seed}"}
+            "command": command or f"favbot-rl benchmark --out {out} --episodes {cfg.episodes} --seed {cfg.seed}"}
     atomic_write_json(out / "leaderboard.json", {"rows": rows})
     atomic_write_json(out / "details.json", {"results": results})
     atomic_write_json(out / "meta.json", meta)

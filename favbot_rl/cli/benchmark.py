@@ -33,7 +33,6 @@ def register(sub) -> None:
 
 def run(args) -> int:
     import dataclasses
-    import sys
 
     from favbot_rl.analysis.benchmark import expand, load_benchmark, run_benchmark
 
@@ -65,7 +64,10 @@ def run(args) -> int:
                     learned=tuple(k for k in learned if k.name in args.controllers), shipped_policies=False)
     cfg = dataclasses.replace(cfg, **over)
     t0 = time.perf_counter()
-    res = run_benchmark(cfg, args.out, jobs=args.jobs, progress=lambda s: print(s, flush=True))
+    command = (f"favbot-rl benchmark --out {args.out} --config {args.config} --episodes {cfg.episodes} "
+               f"--seed {cfg.seed}" + "".join(f" --test-set {t}" for t in args.test_sets or [])
+               + "".join(f" --controller {c}" for c in args.controllers or []))
+    res = run_benchmark(cfg, args.out, jobs=args.jobs, progress=lambda s: print(s, flush=True), command=command)
     print(f"benchmark: {len(res['rows'])} rows in {time.perf_counter() - t0:.0f} s -> {args.out}/leaderboard.json, "
-          f"leaderboard.md, leaderboard.png  (favbot-rl {' '.join(sys.argv[1:])})")
+          f"leaderboard.md, leaderboard.png")
     return 0

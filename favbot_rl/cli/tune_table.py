@@ -30,6 +30,10 @@ def register(sub) -> None:
                    help="benchmark task(s) to tune on (configs/benchmark/tasks/; repeatable; default static)")
     p.add_argument("--controller", choices=("table", "oracle"), default="table",
                    help="classes from the CNN (table, default) or the truth (oracle)")
+    p.add_argument("--freq-window", type=int, default=6,
+                   help="search each mode's frequency within this many kHz of --around's (default 6; "
+                        "100: the full 1..100 kHz range)")
+    p.add_argument("--around", default="set1", help="the table whose frequencies centre the search (default set1)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="sets",
                    help="override of every task (analysis.overrides), e.g. robot.f0_scale=0.95")
     p.set_defaults(func=run)
@@ -52,17 +56,18 @@ def run(args) -> int:
         if i % 10 == 0 or i < 2:
             print(f"  trial {i}: {value:.1f} s ({time.perf_counter() - t0:.0f} s)", flush=True)
     res = tune_table(args.budget, args.seed, args.episodes, args.val_seed, tasks, sets, args.controller,
-                     progress=progress)
+                     progress=progress, freq_window=args.freq_window, around=args.around)
     cmd = (f"favbot-rl tune-table --out {args.out} --budget {args.budget} --seed {args.seed} --episodes "
-           f"{args.episodes} --val-seed {args.val_seed} --controller {args.controller}"
+           f"{args.episodes} --val-seed {args.val_seed} --controller {args.controller} --freq-window "
+           f"{args.freq_window} --around {args.around}"
            + "".join(f" --task {t}" for t in tasks) + (f" --robot {args.robot}" if args.robot else "")
            + "".join(f" --set {s}" for s in args.sets))
     best = res["trials"][res["best_trial"]]
     successes = ", ".join(f"{t['success']:.3f}" for t in best["tasks"])
     save_table(res["table"], args.out,
                f"Tuned actuation table (favbot_rl.analysis.tune_table): optuna TPE over the four\n"
-               f"(frequency, duration) pairs, {args.budget} trials, objective the mean time with failures\n"
-               f"counted at the time limit on {args.episodes} validation episodes (seed {args.val_seed}) of "
+               f"(frequency within {args.freq_window} kHz of {args.around}'s, duration) pairs, {args.budget} trials,\n"
+               f"objective the mean time with failures counted at the time limit on {args.episodes} validation episodes (seed {args.val_seed}) of "
                f"{', '.join(tasks)}.\nBest: trial {res['best_trial']}, {res['value']:.2f} s "
                f"(success {successes}).\n"
                f"Generated, do not edit: {cmd}")

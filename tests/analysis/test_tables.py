@@ -74,16 +74,24 @@ def test_tune_table_is_deterministic_and_writes_a_valid_table(tmp_path):
     rb = json.loads(b.with_suffix(".trials.json").read_text())
     assert [t["table"] for t in ra["trials"]] == [t["table"] for t in rb["trials"]]
     assert [t["value"] for t in ra["trials"]] == [t["value"] for t in rb["trials"]]
-    # Set 1 and Set 2 are the first trials; the best is no worse than either
+    # Set 1 (Set 2 lies outside the default frequency window) is the first trial; the best is no worse
     assert ra["trials"][0]["table"] == load_table("set1").to_dict()
-    assert ra["trials"][1]["table"] == load_table("set2").to_dict()
     assert ra["value"] == min(t["value"] for t in ra["trials"])
     assert 0 < ra["value"] <= 300.0
     # another seed samples other tables
     assert cli.main(["tune-table", "--budget", "4", "--episodes", "8", "--seed", "4", "--out",
                      str(tmp_path / "c.yaml")]) == 0
     rc = json.loads((tmp_path / "c.trials.json").read_text())
-    assert [t["table"] for t in rc["trials"][2:]] != [t["table"] for t in ra["trials"][2:]]
+    assert [t["table"] for t in rc["trials"][1:]] != [t["table"] for t in ra["trials"][1:]]
+    # the default window keeps every frequency within 6 kHz of Set 1's; the full range
+    # also starts from Set 2
+    set1 = load_table("set1").to_dict()
+    for t in ra["trials"]:
+        assert all(abs(t["table"][m]["freq_khz"] - set1[m]["freq_khz"]) <= 6 for m in set1)
+    assert cli.main(["tune-table", "--budget", "3", "--episodes", "8", "--freq-window", "100", "--out",
+                     str(tmp_path / "d.yaml")]) == 0
+    rd = json.loads((tmp_path / "d.trials.json").read_text())
+    assert rd["trials"][1]["table"] == load_table("set2").to_dict()
     # the table drives the paper's controller
     assert cli.main(["evaluate", "--actuation", str(a), "--episodes", "8", "--out", str(tmp_path / "ev")]) == 0
     m = json.loads((tmp_path / "ev" / "metrics.json").read_text())
