@@ -66,3 +66,12 @@ def test_time_with_failures_counts_failures_at_the_limit():
     lo, hi = s["time_with_failures_s"]["ci95"]
     assert lo < 180.0 < hi
     assert "time_with_failures_s" not in summarize(ep)   # no limit given: not computed
+
+
+@pytest.mark.parametrize("name", ["favbot_rl.analysis.overrides", "favbot_rl.control.uniform"])
+def test_docstring_examples_run(name):
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module(name), optionflags=doctest.ELLIPSIS)
+    assert result.attempted > 0 and result.failed == 0
