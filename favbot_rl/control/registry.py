@@ -11,7 +11,7 @@ from favbot_rl.control.uniform import random_controller
 from favbot_rl.vision import cnn_jax
 
 #: controller names the CLI and ``evaluate`` accept.
-CONTROLLERS = ("table", "oracle", "random", "policy")
+CONTROLLERS = ("table", "oracle", "policy", "random")
 
 
 def make_controller(name: str, params: Any = None, policy: str | None = None) -> Controller:

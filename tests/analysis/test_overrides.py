@@ -75,3 +75,16 @@ def test_docstring_examples_run(name):
 
     result = doctest.testmod(importlib.import_module(name), optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0 and result.failed == 0
+
+
+@pytest.mark.slow
+def test_evaluate_cli_random_on_a_shifted_robot(tmp_path):
+    import json
+
+    assert cli.main(["evaluate", "--controller", "random", "--episodes", "4", "--seed", "2",
+                     "--set", "robot.f0_scale=0.95", "--set", "env.max_time_s=60", "--out", str(tmp_path)]) == 0
+    m = json.loads((tmp_path / "metrics.json").read_text())
+    assert m["controller"] == "random" and m["overrides"] == ["robot.f0_scale=0.95", "env.max_time_s=60"]
+    twf = m["time_with_failures_s"]
+    assert twf["n"] == 4 and twf["mean"] <= 60.0 + 5.0   # a success may end the cycle crossing the limit
+    assert list((tmp_path / "derived").glob("robot-*.yaml"))
