@@ -24,6 +24,7 @@ def _ci(stat: dict, digits: int) -> str:
 def markdown(rows: list[dict], meta: dict) -> str:
     lines = [f"# favbot-rl compare: {meta['episodes']} episodes per row, scenario "
              f"`{meta['scenario']}`, seed {meta['seed']}", "",
+             f"Model: `{meta.get('model', 'not recorded')}` (nominal robot).", "",
              "Success rate with Wilson 95 % CI; mission time (successful episodes), energy and "
              "cycles as mean [Student-t 95 % CI]. Same episodes (seed) for every row of a robot.", "",
              "| robot | controller | success | mission time (s) | energy (J) | cycles | vs Set 1 time |",

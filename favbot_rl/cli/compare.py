@@ -96,7 +96,8 @@ def run(args) -> int:
                + "".join(f" --policy {p}" for p in (args.policy or [])))
     meta = {"episodes": args.episodes, "seed": args.seed, "scenario": str(args.scenario),
             "robots": robots, "f0_shift": args.f0_shift, "policies": policies, "command": command,
-            "wall_s": time.perf_counter() - t_all, "argv": sys.argv[1:]}
+            "wall_s": time.perf_counter() - t_all, "argv": sys.argv[1:],
+            "model": rows[0]["metrics"].get("model") if rows else None}
     atomic_write_json(args.out / "results.json", {"meta": meta, "rows": rows,
                                                   "kinds": kind_summary(rows)})
     atomic_write_text(args.out / "results.md", markdown(rows, meta))
