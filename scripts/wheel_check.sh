@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Build a wheel of this repository, install it into a fresh virtual environment outside the
-# repository, and run the installed `favbot-rl demo` and `favbot-rl policies` from another
+# repository, and run the installed `favbot-rl policies`, `demo`, `sweep` and `evaluate` from another
 # folder: the package must carry everything they need (configs, CNN weights, policies).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,4 +19,8 @@ case "$where" in "$repo"*) echo "wheel check: imported the repository, not the w
 JAX_PLATFORMS=cpu "$work/env/bin/favbot-rl" policies
 JAX_PLATFORMS=cpu "$work/env/bin/favbot-rl" demo --out demo_out --episodes 20
 test -s demo_out/metrics.json
-echo "wheel check: installed wheel ran demo and policies from $(pwd)"
+JAX_PLATFORMS=cpu "$work/env/bin/favbot-rl" sweep --out sweep_out --trials 1
+test -s sweep_out/sweep.json
+JAX_PLATFORMS=cpu "$work/env/bin/favbot-rl" evaluate --controller table --actuation set1 --episodes 5 --out eval_out
+test -s eval_out/metrics.json
+echo "wheel check: installed wheel ran policies, demo, sweep and evaluate from $(pwd)"

@@ -5,8 +5,8 @@ of at least ``--straight-min-radius``; LEFT / RIGHT the fastest-turning CCW / CW
 moving forward at ``--turn-speed-fraction`` of STRAIGHT's speed; SEARCH the fastest turn in place
 (radius at most ``--search-max-radius``), clockwise as the paper's. Durations: Set 1's.
 
-    favbot-rl sweep --out results/sweep --no-plots
-    favbot-rl make-table --sweep results/sweep/sweep.json --out favbot_rl/configs/actuation/sweep.yaml
+    favbot-rl sweep --out experiments/results/sweep --no-plots
+    favbot-rl make-table --sweep experiments/results/sweep/sweep.json --out favbot_rl/configs/actuation/sweep.yaml
 """
 
 from __future__ import annotations
