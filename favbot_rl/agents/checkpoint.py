@@ -8,6 +8,11 @@ Layout of a checkpoint directory::
 
 Every file is written atomically (``favbot_rl.io.atomic_write``), ``latest.json`` after the
 checkpoint it names, so a run killed at any moment leaves the previous checkpoint usable.
+A checkpoint is intact when its ``.json`` parses, has every field, and its ``.npz`` matches
+the recorded sha256; ``restore`` of a directory takes the newest intact one (``latest.json``'s
+first, then the others newest first) and reports any it skipped; every error names the file
+and what is wrong with it. Whatever must stay in step with the state (e.g. the learning
+curve) goes into ``meta``: it is committed in the same step as the arrays.
 Typed PRNG keys are stored as their raw ``uint32`` key data. ``restore`` needs a template of
 the same structure (e.g. ``jax.eval_shape(trainer.init, key)``) and refuses, naming the leaf,
 any difference in paths, shapes or dtypes.
@@ -75,35 +80,99 @@ def save(directory: str | Path, tree, meta: dict, *, step: int | None = None, ke
     return npz
 
 
+def _read_json(path: Path, what: str = "checkpoint metadata") -> dict:
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise CheckpointError(f"{path}: missing ({what})") from None
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise CheckpointError(f"{path}: corrupt JSON ({exc})") from None
+    if not isinstance(data, dict):
+        raise CheckpointError(f"{path}: corrupt {what} (expected a JSON object)")
+    return data
+
+
+def check(npz: str | Path) -> dict:
+    """The ``.json`` record of the checkpoint ``npz`` if it is intact, else ``CheckpointError``
+    naming the file and the problem."""
+    npz = Path(npz)
+    info = _read_json(npz.with_suffix(".json"))
+    for field in ("leaves", "sha256", "meta"):
+        if field not in info:
+            raise CheckpointError(f"{npz.with_suffix('.json')}: no {field!r} field (not a checkpoint "
+                                  f"of this package, or cut short)")
+    if not npz.exists():
+        raise CheckpointError(f"{npz}: missing (its .json is there)")
+    if _sha256(npz) != info["sha256"]:
+        raise CheckpointError(f"{npz}: corrupt (sha256 differs from its .json)")
+    return info
+
+
+def candidates(directory: str | Path) -> list[Path]:
+    """Checkpoint ``.npz`` paths of ``directory``: ``latest.json``'s first, then newest first."""
+    directory = Path(directory)
+    names = sorted({p.stem for p in directory.glob("ckpt_*.npz")} |
+                   {p.stem for p in directory.glob("ckpt_*.json")}, reverse=True)
+    ptr = directory / "latest.json"
+    if ptr.exists():
+        try:
+            first = json.loads(ptr.read_text()).get("name")
+        except (ValueError, AttributeError, UnicodeDecodeError):
+            first = None
+        if isinstance(first, str) and first in names:
+            names.remove(first)
+            names.insert(0, first)
+    return [directory / f"{n}.npz" for n in names]
+
+
+def find_intact(directory: str | Path) -> tuple[Path, dict, list[str]]:
+    """``(npz, info, skipped)``: the newest intact checkpoint of ``directory`` and one line per
+    newer one that was not (file and problem); ``CheckpointError`` if there is none."""
+    directory = Path(directory)
+    skipped = []
+    for npz in candidates(directory):
+        try:
+            return npz, check(npz), skipped
+        except CheckpointError as exc:
+            skipped.append(str(exc))
+    if not skipped:
+        raise CheckpointError(f"no checkpoint in {directory} (no latest.json and no ckpt_*.npz)")
+    raise CheckpointError(f"no intact checkpoint in {directory}: " + "; ".join(skipped))
+
+
 def latest(directory: str | Path) -> Path | None:
-    """The ``.npz`` of the newest complete checkpoint in ``directory``, or None."""
-    ptr = Path(directory) / "latest.json"
-    if not ptr.exists():
+    """The ``.npz`` of the newest intact checkpoint in ``directory``, or None."""
+    try:
+        return find_intact(directory)[0]
+    except CheckpointError:
         return None
-    name = json.loads(ptr.read_text())["name"]
-    return Path(directory) / f"{name}.npz"
 
 
-def restore(path: str | Path, template) -> tuple[Any, dict]:
-    """Load a checkpoint (a checkpoint directory's latest, or an ``.npz``) into ``template``'s
-    structure; returns ``(tree, meta)``."""
+def restore(path: str | Path, template, *, report=None) -> tuple[Any, dict]:
+    """Load a checkpoint (a checkpoint directory's newest intact one, or an ``.npz``) into
+    ``template``'s structure; returns ``(tree, meta)``. ``report(line)`` is told which
+    checkpoint a directory fell back to and why (default: nothing)."""
     path = Path(path)
     if path.suffix != ".npz":  # a checkpoint directory
-        found = latest(path)
-        if found is None:
-            raise CheckpointError(f"no checkpoint in {path} (no latest.json)")
-        path = found
-    if not path.exists() or not path.with_suffix(".json").exists():
-        raise CheckpointError(f"checkpoint {path} or its .json is missing")
-    info = json.loads(path.with_suffix(".json").read_text())
-    if _sha256(path) != info["sha256"]:
-        raise CheckpointError(f"checkpoint {path} is corrupt (sha256 differs from its .json)")
+        npz, info, skipped = find_intact(path)
+        if skipped and report is not None:
+            report(f"skipped {len(skipped)} damaged checkpoint(s) ({'; '.join(skipped)}); "
+                   f"resuming from {npz.name}")
+        path = npz
+    else:
+        info = check(path)
     paths, tleaves = _flatten(template)
     records = info["leaves"]
-    if [r["path"] for r in records] != paths:
-        missing = sorted(set(paths) - {r["path"] for r in records})
-        extra = sorted({r["path"] for r in records} - set(paths))
-        raise CheckpointError(f"checkpoint {path} does not match this run's state: "
+    try:
+        saved_paths = [r["path"] for r in records]
+    except (TypeError, KeyError):
+        raise CheckpointError(f"{path.with_suffix('.json')}: corrupt 'leaves' field") from None
+    if saved_paths != paths:
+        missing = sorted(set(paths) - set(saved_paths))
+        extra = sorted(set(saved_paths) - set(paths))
+        saved_cfg = info["meta"].get("config", {}) if isinstance(info["meta"], dict) else {}
+        hint = (f" (saved by a run of {saved_cfg.get('env_id')!r})" if saved_cfg.get("env_id") else "")
+        raise CheckpointError(f"checkpoint {path} does not match this run's state{hint}: "
                               f"missing {missing[:5]}, unexpected {extra[:5]}")
     leaves = []
     with np.load(path, allow_pickle=False) as data:
@@ -113,11 +182,11 @@ def restore(path: str | Path, template) -> tuple[Any, dict]:
                 x = jax.random.wrap_key_data(a, impl=jax.random.key_impl(t) if hasattr(t, "dtype") else None)
                 tshape = tuple(t.shape)
                 if tuple(x.shape) != tshape:
-                    raise CheckpointError(f"{rec['path']}: key shape {x.shape}, expected {tshape}")
+                    raise CheckpointError(f"{path}: {rec['path']}: key shape {x.shape}, expected {tshape}")
             else:
                 tshape, tdtype = tuple(np.shape(t)), np.dtype(t.dtype)
                 if a.shape != tshape or a.dtype != tdtype:
-                    raise CheckpointError(f"{rec['path']}: saved {a.shape} {a.dtype}, "
+                    raise CheckpointError(f"{path}: {rec['path']}: saved {a.shape} {a.dtype}, "
                                           f"this run expects {tshape} {tdtype}")
                 x = jax.numpy.asarray(a)
             leaves.append(x)

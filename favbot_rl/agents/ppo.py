@@ -212,8 +212,10 @@ def train_loop(cfg: PPOConfig, env_cfg: EnvConfig, out: str | Path, *, resume: b
     ``out`` receives ``checkpoints/`` (see ``favbot_rl.agents.checkpoint``) and ``metrics.json``
     (one row per update: the learning curve; ``perf/wall_s`` is the
     training wall time so far, compile included), both rewritten atomically at each checkpoint.
-    With ``resume`` the run continues from the latest checkpoint in ``out`` (step count,
-    optimiser state, env state, PRNG key). ``writer`` is anything with
+    The curve is also stored in the checkpoint's own metadata, so state and curve are committed
+    in one step: a resume takes its rows from there (``metrics.json`` may lag by a kill).
+    With ``resume`` the run continues from the newest intact checkpoint in ``out`` (step count,
+    optimiser state, env state, PRNG key), saying which one if it had to skip a damaged one. ``writer`` is anything with
     ``add_scalar(tag, value, step)`` (a TensorBoard ``SummaryWriter``). ``max_chunks`` stops
     after that many chunks (tests; a killed run). Returns the final ``RunnerState`` and the
     metric rows.
@@ -224,26 +226,33 @@ def train_loop(cfg: PPOConfig, env_cfg: EnvConfig, out: str | Path, *, resume: b
     rows: list[dict] = []
     if resume:
         template = jax.eval_shape(trainer.init, key)
-        runner, meta = checkpoint.restore(out / "checkpoints", template)
-        mpath = out / "metrics.json"
-        if mpath.exists():
-            rows = [r for r in json.loads(mpath.read_text())["rows"] if r["update"] <= int(runner.update)]
+        runner, meta = checkpoint.restore(out / "checkpoints", template,
+                                          report=lambda line: print(f"ppo-jax: {line}"))
+        if "rows" in meta:   # the learning curve, committed with the checkpoint
+            rows = list(meta["rows"])
+        else:                # a checkpoint of an older version: the curve from metrics.json
+            mpath = out / "metrics.json"
+            if mpath.exists():
+                try:
+                    rows = [r for r in json.loads(mpath.read_text())["rows"] if r["update"] <= int(runner.update)]
+                except (ValueError, KeyError, TypeError) as exc:
+                    raise checkpoint.CheckpointError(f"{mpath}: not a learning curve ({type(exc).__name__}: "
+                                                     f"{exc})") from None
+        if [r["update"] for r in rows] != list(range(1, int(runner.update) + 1)):
+            raise checkpoint.CheckpointError(f"{out / 'checkpoints'}: the learning curve saved with update "
+                                             f"{int(runner.update)} is not contiguous")
     else:
         runner = trainer.init(key)
     start = int(runner.update)
     total = cfg.num_updates
-    bar = None
-    if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=total * cfg.batch_size, initial=start * cfg.batch_size, unit="step",
-                   unit_scale=True, dynamic_ncols=True, desc="ppo-jax")
 
     saved = [start if resume else -1]   # update count of the last checkpoint written
 
     def save():
         saved[0] = int(runner.update)
         meta = {"update": int(runner.update), "env_steps": int(runner.update) * cfg.batch_size,
-                "config": to_dict(cfg), "env_config": to_dict(env_cfg)}
+                "config": to_dict(cfg), "env_config": to_dict(env_cfg), "rows": rows}
+        # one commit: arrays and learning curve together; metrics.json is a copy for readers
         checkpoint.save(out / "checkpoints", runner, meta, keep=cfg.keep_checkpoints)
         atomic_write_json(out / "metrics.json", {"rows": rows})
 
@@ -251,12 +260,17 @@ def train_loop(cfg: PPOConfig, env_cfg: EnvConfig, out: str | Path, *, resume: b
     # training wall time so far (compile included; a resumed run continues its clock)
     wall = [rows[-1].get("perf/wall_s", 0.0) if rows else 0.0]
     if start < total:  # compile once, apart from the timed chunks
+        print("ppo-jax: compiling the update chunk (about a minute on CPU, seconds when cached)...", flush=True)
         t0 = time.perf_counter()
         run_chunk = trainer.run_chunk.lower(runner, limit).compile()
         compile_s = time.perf_counter() - t0
         wall[0] += compile_s
-        if bar is not None:
-            bar.write(f"ppo-jax: compiled the update chunk in {compile_s:.1f} s")
+        print(f"ppo-jax: compiled the update chunk in {compile_s:.1f} s", flush=True)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=total * cfg.batch_size, initial=start * cfg.batch_size, unit="step",
+                   unit_scale=True, dynamic_ncols=True, desc="ppo-jax")
     chunks = 0
     try:
         while int(runner.update) < total and (max_chunks is None or chunks < max_chunks):

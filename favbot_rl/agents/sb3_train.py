@@ -6,10 +6,20 @@
 
 On ``FavbotSB3VecEnv`` (the JAX batch as one SB3 ``VecEnv``) wrapped in ``VecMonitor``,
 with ``SmallImageCNN`` as the features extractor. The run directory receives
-``config.yaml`` (the resolved ``SB3Config``), ``env_config.yaml``, ``model.zip`` (SB3's
-``model.save``: policy, optimiser state, timestep count; written atomically, every
-``checkpoint_every`` env steps and at the end), optionally ``replay_buffer.pkl`` (DQN) and
-``tb/`` (SB3's TensorBoard scalars plus ``episode/success``, ``episode/time_s``).
+``config.yaml`` (the resolved ``SB3Config``), ``env_config.yaml``, ``sb3/`` (the model,
+every ``checkpoint_every`` env steps and at the end: see "No pickle" below) and ``tb/``
+(SB3's TensorBoard scalars plus ``episode/success``, ``episode/time_s``).
+
+No pickle: SB3's ``model.save`` / ``load`` and ``save_replay_buffer`` pickle parts of what
+they write, so a crafted ``model.zip`` or ``replay_buffer.pkl`` runs code when loaded. This
+package writes, per save, ``sb3/model_<step>.safetensors`` (policy parameters),
+``sb3/optim_<step>.safetensors`` + ``sb3/state_<step>.json`` (optimiser moments and
+hyper-parameters, step counts), optionally ``sb3/replay_<step>.npz`` (DQN replay buffer, plain
+arrays) and, last, ``sb3/manifest.json`` naming them with their sha256 (the commit point). A
+resume rebuilds the model from ``config.yaml`` and loads tensors and arrays only
+(``safetensors``, ``np.load(allow_pickle=False)``), after the manifest verifies; a folder
+with SB3's own ``model.zip`` / ``replay_buffer.pkl`` and no such manifest is refused
+(``UnsafeRunError``). Nothing a user hands in is unpickled.
 
 Same seed -> same run (SB3's ``set_random_seed`` seeds python, numpy, torch and the env's
 JAX key; torch runs with ``torch_threads`` threads). A resumed run loads the model with its
@@ -36,8 +46,15 @@ VALID_ENVS = {"ppo-sb3": ("favbot/FAVbot-v0", "favbot/FAVbotDuration-v0"),
               "dqn-sb3": ("favbot/FAVbotDurationFlat-v0",)}
 #: default train config name per algorithm (configs/train/<name>.yaml)
 DEFAULT_SB3_CONFIGS = {"ppo-sb3": "ppo_sb3", "dqn-sb3": "dqn_sb3"}
-MODEL_FILE = "model.zip"
-REPLAY_FILE = "replay_buffer.pkl"
+MODEL_DIR = "sb3"                     #: the run's model files (see "No pickle")
+MANIFEST = "manifest.json"            #: in MODEL_DIR: file names + sha256, written last
+MODEL_FILE = f"{MODEL_DIR}/{MANIFEST}"  #: what marks a directory as an SB3 run of this package
+#: SB3's own pickled files: never loaded; their presence without a manifest is refused
+PICKLED_FILES = ("model.zip", "replay_buffer.pkl")
+
+
+class UnsafeRunError(ValueError):
+    """An SB3 run directory this package cannot prove it wrote (no pickle is ever loaded)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -75,7 +92,7 @@ class SB3Config:
     exploration_fraction: float = 0.2
     exploration_initial_eps: float = 1.0
     exploration_final_eps: float = 0.05
-    save_replay_buffer: bool = False      # also write replay_buffer.pkl (large) for DQN resume
+    save_replay_buffer: bool = False      # also write the DQN replay buffer (sb3/replay_<step>.npz, large)
     # run
     checkpoint_every: int = 0             # env steps between model saves (0: only at the end)
 
@@ -193,21 +210,154 @@ def algo_class(algo: str):
     return PPO if algo == "ppo-sb3" else DQN
 
 
+def _sha256(path: Path) -> str:
+    import hashlib
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _optim_split(sd: dict) -> tuple[dict, dict]:
+    """A torch optimiser ``state_dict`` -> (tensors by flat name, JSON-safe rest)."""
+    tensors, scalars = {}, {}
+    for pid, st in sd["state"].items():
+        for k, v in st.items():
+            if hasattr(v, "detach"):
+                tensors[f"{pid}.{k}"] = v.detach().clone().contiguous()
+            else:
+                scalars[f"{pid}.{k}"] = v
+    groups = [{k: (list(v) if isinstance(v, tuple) else v) for k, v in g.items()} for g in sd["param_groups"]]
+    return tensors, {"param_groups": groups, "scalars": scalars}
+
+
+def _optim_join(tensors: dict, rest: dict) -> dict:
+    state: dict = {}
+    for name, v in list(tensors.items()) + list(rest["scalars"].items()):
+        pid, k = name.split(".", 1)
+        state.setdefault(int(pid), {})[k] = v
+    groups = [{k: (tuple(v) if k == "betas" else v) for k, v in g.items()} for g in rest["param_groups"]]
+    return {"state": state, "param_groups": groups}
+
+
+_REPLAY_FIELDS = ("observations", "next_observations", "actions", "rewards", "dones", "timeouts")
+
+
 def save_model(model, out: Path, cfg: SB3Config) -> Path:
-    """``model.save`` into ``out/model.zip`` atomically (temp name, then ``os.replace``)."""
-    path = Path(out) / MODEL_FILE
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        model.save(tmp)
-        os.replace(tmp, path)
-        if cfg.algo == "dqn-sb3" and cfg.save_replay_buffer:
-            rtmp = path.with_name(f".{REPLAY_FILE}.{os.getpid()}.tmp")
-            model.save_replay_buffer(rtmp)
-            os.replace(rtmp, Path(out) / REPLAY_FILE)
-    finally:
-        for p in path.parent.glob(f".*.{os.getpid()}.tmp"):
-            p.unlink(missing_ok=True)
+    """Write the model as tensors + JSON into ``out/sb3/`` (no pickle), manifest last; returns
+    the manifest. Every file is written atomically; the files of older saves are removed after
+    the new manifest is in place, so a kill at any point leaves one complete, verifiable save."""
+    import numpy as np
+    from safetensors.torch import save_file
+
+    from favbot_rl.io import atomic_write, atomic_write_json
+
+    d = Path(out) / MODEL_DIR
+    d.mkdir(parents=True, exist_ok=True)
+    step = int(model.num_timesteps)
+    files: dict[str, Path] = {}
+    # cloned: SB3 shares one features extractor between names, safetensors wants distinct tensors
+    params = {k: v.detach().clone().contiguous() for k, v in model.policy.state_dict().items()}
+    files["model"] = atomic_write(d / f"model_{step:010d}.safetensors", lambda t: save_file(params, t))
+    otensors, orest = _optim_split(model.policy.optimizer.state_dict())
+    files["optim"] = atomic_write(d / f"optim_{step:010d}.safetensors", lambda t: save_file(otensors, t))
+    state = {"num_timesteps": step, "n_updates": int(getattr(model, "_n_updates", 0)),
+             "episode_num": int(getattr(model, "_episode_num", 0)), "optim": orest}
+    if cfg.algo == "dqn-sb3":
+        state.update(n_calls=int(model._n_calls), exploration_rate=float(model.exploration_rate))
+    files["state"] = atomic_write_json(d / f"state_{step:010d}.json", state)
+    if cfg.algo == "dqn-sb3" and cfg.save_replay_buffer:
+        rb = model.replay_buffer
+        arrays = {k: getattr(rb, k) for k in _REPLAY_FIELDS if hasattr(rb, k)}
+        arrays["pos_full"] = np.array([rb.pos, int(rb.full)], np.int64)
+
+        def write_npz(tmp: str) -> None:
+            with open(tmp, "wb") as fh:
+                np.savez(fh, **arrays)
+        files["replay"] = atomic_write(d / f"replay_{step:010d}.npz", write_npz)
+    manifest = {"format": "favbot_rl.sb3/1", "algo": cfg.algo, "step": step,
+                "files": {role: {"name": p.name, "sha256": _sha256(p)} for role, p in files.items()}}
+    path = atomic_write_json(d / MANIFEST, manifest)
+    keep = {p.name for p in files.values()} | {MANIFEST}
+    for old in d.iterdir():
+        if old.name not in keep and not old.name.startswith("."):
+            old.unlink(missing_ok=True)
     return path
+
+
+def verify_run(run_dir: str | Path) -> dict:
+    """The manifest of an SB3 run of this package, every file checked against its sha256;
+    ``UnsafeRunError`` (one line naming the file and the problem) otherwise."""
+    import json
+
+    run_dir = Path(run_dir)
+    d = run_dir / MODEL_DIR
+    mpath = d / MANIFEST
+    if not mpath.exists():
+        pickled = [n for n in PICKLED_FILES if (run_dir / n).exists()]
+        if pickled:
+            raise UnsafeRunError(f"--resume {run_dir}: refusing {', '.join(pickled)} (SB3 pickle files run code "
+                                 f"when loaded); this package resumes only from the {MODEL_DIR}/{MANIFEST} "
+                                 f"it writes with every save")
+        raise UnsafeRunError(f"--resume {run_dir}: no SB3 run there (needs config.yaml and {MODEL_FILE})")
+    try:
+        manifest = json.loads(mpath.read_text())
+        files = manifest["files"]
+        entries = {role: (files[role]["name"], files[role]["sha256"]) for role in files}
+        step, algo = int(manifest["step"]), manifest["algo"]
+    except (ValueError, KeyError, TypeError, AttributeError) as exc:
+        raise UnsafeRunError(f"{mpath}: not a valid manifest ({type(exc).__name__}: {exc})") from None
+    for role in ("model", "optim", "state"):
+        if role not in entries:
+            raise UnsafeRunError(f"{mpath}: no {role!r} file listed")
+    out = {"step": step, "algo": algo, "files": {}}
+    for role, (name, digest) in entries.items():
+        p = d / str(name)
+        if Path(str(name)).name != name or not p.is_file():
+            raise UnsafeRunError(f"{mpath}: {role} file {name!r} is missing or not a plain name in {d}")
+        if _sha256(p) != digest:
+            raise UnsafeRunError(f"{p}: sha256 differs from {mpath} (modified or corrupt); refusing to load it")
+        out["files"][role] = p
+    return out
+
+
+def load_model(cfg: SB3Config, run_dir: str | Path, venv, tensorboard_log: str | None = None):
+    """A model for ``cfg`` on ``venv`` with the verified saved tensors of ``run_dir`` (no pickle)."""
+    import json
+
+    import numpy as np
+    from safetensors.torch import load_file
+
+    found = verify_run(run_dir)
+    if found["algo"] != cfg.algo:
+        raise UnsafeRunError(f"{run_dir}: saved by {found['algo']}, the config says {cfg.algo}")
+    files = found["files"]
+    model = make_model(cfg, venv, tensorboard_log=tensorboard_log)
+    try:
+        model.policy.load_state_dict(load_file(str(files["model"])))
+        state = json.loads(files["state"].read_text())
+        model.policy.optimizer.load_state_dict(_optim_join(load_file(str(files["optim"])), state["optim"]))
+    except (RuntimeError, KeyError, ValueError) as exc:
+        raise UnsafeRunError(f"{files['model']}: does not match this run's model "
+                             f"({str(exc).splitlines()[0][:200]})") from None
+    model.num_timesteps = int(state["num_timesteps"])
+    model._n_updates = int(state.get("n_updates", 0))
+    model._episode_num = int(state.get("episode_num", 0))
+    if cfg.algo == "dqn-sb3":
+        model._n_calls = int(state.get("n_calls", 0))
+        model.exploration_rate = float(state.get("exploration_rate", model.exploration_rate))
+        if "replay" in files:
+            rb = model.replay_buffer
+            with np.load(files["replay"], allow_pickle=False) as data:
+                for k in _REPLAY_FIELDS:
+                    if k in data.files and hasattr(rb, k):
+                        if data[k].shape != getattr(rb, k).shape:
+                            raise UnsafeRunError(f"{files['replay']}: {k} has shape {data[k].shape}, "
+                                                 f"this run's buffer {getattr(rb, k).shape}")
+                        setattr(rb, k, data[k].astype(getattr(rb, k).dtype))
+                rb.pos, rb.full = int(data["pos_full"][0]), bool(data["pos_full"][1])
+    return model
 
 
 def _callbacks(cfg: SB3Config, out: Path):
@@ -253,9 +403,7 @@ def train(cfg: SB3Config, out: str | Path, resume: bool = False, tensorboard: bo
     venv = make_venv(cfg, env_cfg)
     tb = str(out / "tb") if tensorboard else None
     if resume:
-        model = algo_class(cfg.algo).load(out / MODEL_FILE, env=venv, device="cpu", tensorboard_log=tb)
-        if cfg.algo == "dqn-sb3" and (out / REPLAY_FILE).exists():
-            model.load_replay_buffer(out / REPLAY_FILE)
+        model = load_model(cfg, out, venv, tensorboard_log=tb)
         # reproducible continuation: re-seed python/numpy/torch and the env from seed + step count
         model.set_random_seed(cfg.seed + model.num_timesteps)
         remaining = cfg.total_timesteps - model.num_timesteps
@@ -271,8 +419,13 @@ def train(cfg: SB3Config, out: str | Path, resume: bool = False, tensorboard: bo
 
 
 def saved_config(run_dir: str | Path) -> SB3Config | None:
-    """The ``SB3Config`` of an SB3 run directory, or None if ``run_dir`` is not an SB3 run."""
+    """The ``SB3Config`` of an SB3 run directory, or None if ``run_dir`` is not an SB3 run;
+    ``UnsafeRunError`` where it holds SB3's pickle files without this package's manifest."""
     run_dir = Path(run_dir)
-    if not (run_dir / MODEL_FILE).exists() or not (run_dir / "config.yaml").exists():
+    if not (run_dir / "config.yaml").exists():
+        return None
+    if not (run_dir / MODEL_FILE).exists():
+        if any((run_dir / n).exists() for n in PICKLED_FILES):
+            verify_run(run_dir)   # raises: names the pickle files and why they are refused
         return None
     return load_sb3_config(run_dir / "config.yaml")

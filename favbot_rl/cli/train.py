@@ -71,8 +71,8 @@ def resolve(args):
         out = args.resume
         if args.out is not None and args.out.resolve() != out.resolve():
             raise ValueError(f"--out {args.out} differs from --resume {out}; give only --resume")
-        if not (out / "config.yaml").exists() or not (out / "checkpoints" / "latest.json").exists():
-            raise ValueError(f"--resume {out}: no run there (needs config.yaml and checkpoints/latest.json)")
+        if not (out / "config.yaml").exists() or not list((out / "checkpoints").glob("ckpt_*.npz")):
+            raise ValueError(f"--resume {out}: no run there (needs config.yaml and checkpoints/ckpt_*.npz)")
         if args.config is not None:
             raise ValueError("--config with --resume: a resumed run keeps its saved config.yaml")
         saved = load_ppo_config(out / "config.yaml")
@@ -120,7 +120,8 @@ def resolve_sb3(args):
         return saved.replace(**overrides) if overrides else saved, out, True
     if args.out is None:
         raise ValueError("--out DIR is required (or --resume DIR)")
-    if (args.out / sb3_train.MODEL_FILE).exists() or (args.out / "checkpoints" / "latest.json").exists():
+    if any((args.out / n).exists() for n in (sb3_train.MODEL_FILE, *sb3_train.PICKLED_FILES,
+                                             "checkpoints/latest.json")):
         raise ValueError(f"--out {args.out} already holds a run; use --resume {args.out} or a new --out")
     if args.env is not None:
         sb3_train.check_env(args.algo, args.env)
@@ -152,7 +153,8 @@ def _is_sb3(args) -> bool:
 
     if args.algo in sb3_train.SB3_ALGOS:
         return True
-    return args.algo is None and args.resume is not None and (args.resume / sb3_train.MODEL_FILE).exists()
+    return args.algo is None and args.resume is not None and any(
+        (args.resume / n).exists() for n in (sb3_train.MODEL_FILE, *sb3_train.PICKLED_FILES))
 
 
 def run(args) -> int:
@@ -175,9 +177,8 @@ def run(args) -> int:
         from torch.utils.tensorboard import SummaryWriter
         purge = None
         if resume:
-            import json
-            latest = json.loads((out / "checkpoints" / "latest.json").read_text())["name"]
-            purge = int(json.loads((out / "checkpoints" / f"{latest}.json").read_text())["meta"]["env_steps"]) + 1
+            from favbot_rl.agents import checkpoint
+            purge = int(checkpoint.find_intact(out / "checkpoints")[1]["meta"]["env_steps"]) + 1
         writer = SummaryWriter(str(out / "tb"), purge_step=purge)
     print(f"favbot-rl train: ppo-jax on {cfg.env_id}, {cfg.num_updates} updates x {cfg.batch_size} "
           f"env steps, seed {cfg.seed} -> {out}" + (" (resumed)" if resume else ""))

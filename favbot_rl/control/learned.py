@@ -166,7 +166,7 @@ def export_policy(run_dir: str | Path, out: str | Path, info: dict | None = None
     if run_dir.suffix == ".npz":
         ckpt_name, run_dir = run_dir.stem, run_dir.parent.parent
     else:
-        ckpt_name = json.loads((run_dir / "checkpoints" / "latest.json").read_text())["name"]
+        ckpt_name = checkpoint.find_intact(run_dir / "checkpoints")[0].stem
     upto = int(ckpt_name.split("_")[1])
     out.mkdir(parents=True, exist_ok=True)
     save(pol.cfg, out / "config.yaml")

@@ -75,9 +75,9 @@ def test_ppo_seeded_resume_and_cli(tmp_path):
     assert (run / "env_config.yaml").exists() and list((run / "tb").rglob("events.out.tfevents.*"))
     assert not list(run.glob(".*.tmp"))  # atomic save left no temp file
 
-    # the saved model holds the optimiser state
-    from stable_baselines3 import PPO
-    loaded = PPO.load(run / sb3_train.MODEL_FILE, device="cpu")
+    # the saved model holds the optimiser state; no pickle file is written
+    assert not [p for p in run.rglob("*") if p.suffix in (".zip", ".pkl")]
+    loaded = sb3_train.load_model(cfg, run, sb3_train.make_venv(cfg))
     assert loaded.num_timesteps == 128 and same(params(loaded), params(a))
     saved_opt, live_opt = loaded.policy.optimizer.state_dict(), a.policy.optimizer.state_dict()
     assert saved_opt["state"] and all(
@@ -85,13 +85,13 @@ def test_ppo_seeded_resume_and_cli(tmp_path):
 
     # resume through the CLI: continues the step count from the saved model
     assert main(["train", "--resume", str(run), "--timesteps", "256", "--no-progress"]) == 0
-    resumed = PPO.load(run / sb3_train.MODEL_FILE, device="cpu")
+    resumed = sb3_train.load_model(cfg, run, sb3_train.make_venv(cfg))
     assert resumed.num_timesteps == 256 and not same(params(resumed), params(a))
     assert load_sb3_config(run / "config.yaml").total_timesteps == 256
     # a resumed run is reproducible
     assert main(["train", "--resume", str(tmp_path / "b"), "--timesteps", "256", "--no-progress",
                  "--no-tensorboard"]) == 0
-    assert same(params(resumed), params(PPO.load(tmp_path / "b" / sb3_train.MODEL_FILE, device="cpu")))
+    assert same(params(resumed), params(sb3_train.load_model(cfg, tmp_path / "b", sb3_train.make_venv(cfg))))
     # resume / out mistakes
     assert main(["train", "--resume", str(run), "--seed", "5"]) == 2
     assert main(["train", "--resume", str(run), "--algo", "dqn-sb3"]) == 2
@@ -114,9 +114,13 @@ def test_dqn_flat(tmp_path):
                           target_update_interval=32, checkpoint_every=64, save_replay_buffer=True)
     model = sb3_train.train(cfg, tmp_path / "q", tensorboard=False, progress=False)
     assert model.num_timesteps == 128
-    from stable_baselines3 import DQN
-    assert DQN.load(Path(tmp_path / "q" / sb3_train.MODEL_FILE), device="cpu").num_timesteps == 128
-    assert (tmp_path / "q" / sb3_train.REPLAY_FILE).exists()
+    found = sb3_train.verify_run(tmp_path / "q")
+    assert found["step"] == 128 and found["files"]["replay"].suffix == ".npz"
+    assert not list(Path(tmp_path / "q").rglob("*.pkl"))
+    pos = model.replay_buffer.pos
+    loaded = sb3_train.load_model(cfg, tmp_path / "q", sb3_train.make_venv(cfg))
+    assert loaded.replay_buffer.pos == pos and (loaded.replay_buffer.rewards == model.replay_buffer.rewards).all()
+    assert loaded._n_calls == model._n_calls and loaded.exploration_rate == model.exploration_rate
     resumed = sb3_train.train(cfg.replace(total_timesteps=192), tmp_path / "q", resume=True,
                               tensorboard=False, progress=False)
     assert resumed.num_timesteps == 192 and resumed.replay_buffer.size() > 0

@@ -23,5 +23,5 @@ tau: 1.0
 exploration_fraction: 0.2
 exploration_initial_eps: 1.0
 exploration_final_eps: 0.05
-save_replay_buffer: false # true: also save replay_buffer.pkl so a resumed DQN keeps its buffer
+save_replay_buffer: false # true: also save the replay buffer (sb3/replay_<step>.npz) so a resumed DQN keeps it
 checkpoint_every: 100000

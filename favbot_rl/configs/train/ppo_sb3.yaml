@@ -21,4 +21,4 @@ gae_lambda: 0.95
 clip_range: 0.2
 ent_coef: 0.01
 vf_coef: 0.5
-checkpoint_every: 100000  # env steps between model.zip saves (0: only at the end)
+checkpoint_every: 100000  # env steps between model saves (sb3/) (0: only at the end)
