@@ -23,21 +23,52 @@ COMMANDS = {
 }
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, with a usage mistake reported in one line (``--help`` shows the usage)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="favbot-rl", description=__doc__)
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    parser = _Parser(prog="favbot-rl", description=__doc__)
+    parser.add_argument("--debug", action="store_true",
+                        help="show the full traceback of an error (any position on the command line)")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for module in COMMANDS.values():
         importlib.import_module(module).register(sub)
     return parser
 
 
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run one command. Every error a user can cause (a bad value or config: ``ValueError``,
+    ``ConfigError``; a YAML syntax error; a missing or unreadable file: ``OSError``) is one
+    line on stderr and exit code 2, Ctrl-C is one line and 130; ``--debug`` re-raises with
+    the traceback instead."""
+    import yaml
+
+    argv = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in argv
+    argv = [a for a in argv if a != "--debug"]
     args = build_parser().parse_args(argv)
+    args.debug = debug
+    where = f"favbot-rl {args.command}"
     try:
         code = args.func(args)
-    except ValueError as exc:  # bad input: one clear line, no traceback
-        print(f"favbot-rl {args.command}: error: {exc}", file=sys.stderr)
+    except KeyboardInterrupt:
+        if debug:
+            raise
+        print(f"{where}: interrupted", file=sys.stderr)
+        return 130
+    except (ValueError, yaml.YAMLError, OSError) as exc:  # bad input: one clear line, no traceback
+        if debug:
+            raise
+        what = "YAML error: " if isinstance(exc, yaml.YAMLError) else ""
+        print(f"{where}: error: {what}{_one_line(exc)}", file=sys.stderr)
         return 2
     return int(code or 0)
-

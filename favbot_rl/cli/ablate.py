@@ -64,6 +64,8 @@ def run(args) -> int:
         print(f"{len(cells)} cells ({len(cells) // len(grid.seeds)} grid points x "
               f"{len(grid.seeds)} seeds), {len(runs)} training runs; dry run, nothing written")
         return 0
+    from favbot_rl.io import claim_out_dir
+    claim_out_dir(args.out, "ablate", resume=args.summarize_only)
     if args.summarize_only:
         if not (args.out / "cells").is_dir():
             raise ValueError(f"--summarize-only: {args.out} has no cells/ (nothing was run there)")

@@ -83,6 +83,8 @@ def run(args) -> int:
     sensitive = _sensitive(args.sensitive_khz)
     sweep = C.read_sweep_csv(args.data)
     base = load_robot(args.robot)
+    from favbot_rl.io import check_out_file
+    check_out_file(args.out)   # before the fit: a folder or an unwritable place is refused
     t0 = time.perf_counter()
     fitted, rep = C.fit(base, sweep, starts=args.starts, steps=args.steps, lr=args.lr,
                         seed=args.seed, n_perturb=args.n_perturb, sensitive_khz=sensitive)

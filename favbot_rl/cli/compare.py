@@ -67,7 +67,8 @@ def run(args) -> int:
     scenario = load_scenario(args.scenario)
     policies = args.policy if args.policy is not None else shipped_policies()
     loaded = [policy_controller(p) for p in policies]   # ValueError lists the shipped ones
-    args.out.mkdir(parents=True, exist_ok=True)
+    from favbot_rl.io import claim_out_dir
+    claim_out_dir(args.out, "compare")
     robot_path = perturbed_robot(args.f0_shift, args.out / "robot_perturbed.yaml")
     robots = {"nominal": "favbot", f"f0{100 * args.f0_shift:+.0f}%": str(robot_path)}
     table, oracle = make_controller("table"), make_controller("oracle")

@@ -44,6 +44,8 @@ def run(args) -> int:
     if args.episodes < 1:
         raise ValueError(f"--episodes must be >= 1, got {args.episodes}")
     out: Path = args.out
+    from favbot_rl.io import claim_out_dir
+    claim_out_dir(out, "demo")
     t0 = time.perf_counter()
     result = run_sweep(load_robot("favbot"), trials=args.trials, seed=args.seed)
     write_outputs(result, out)

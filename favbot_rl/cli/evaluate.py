@@ -39,7 +39,7 @@ def run(args) -> int:
     from favbot_rl.actuation import load_table
     from favbot_rl.analysis.evaluate import evaluate, load_scenario
     from favbot_rl.control.registry import make_controller
-    from favbot_rl.io import atomic_write_json
+    from favbot_rl.io import atomic_write_json, claim_out_dir
 
     if args.episodes < 1:
         raise ValueError(f"--episodes must be an integer >= 1, got {args.episodes}")
@@ -66,6 +66,7 @@ def run(args) -> int:
         controller = make_controller(args.controller)   # ValueError lists the valid names
     table = load_table(args.actuation)               # ConfigError (a ValueError) lists set1, set2
     scenario = load_scenario(args.scenario)
+    claim_out_dir(args.out, "evaluate")   # before any work: a file, read-only or another run is refused
     t0 = time.perf_counter()
     metrics = evaluate(controller, table, args.episodes, args.seed, scenario, env_cfg)
     metrics.update(extra)

@@ -93,6 +93,8 @@ def run(args) -> int:
         return _run_policy(args)
     path = _cnn_path(args.cnn)
     state = _load_state_dict(path)
+    from favbot_rl.io import claim_out_dir
+    claim_out_dir(args.out, "export")
     header_path = args.out / HEADER_NAME
     header = export_c.export_cnn(state, header_path, prefix=PREFIX)
     fp = export_c.footprint(header)
@@ -112,6 +114,8 @@ def _run_policy(args) -> int:
     from favbot_rl.io import atomic_write_json
 
     pol = _policy(args.policy)
+    from favbot_rl.io import claim_out_dir
+    claim_out_dir(args.out, "export")
     header_path = args.out / X.HEADER_NAME
     ex = X.export_policy_header(pol, header_path)
     p = X.PREFIX

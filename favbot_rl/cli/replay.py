@@ -41,6 +41,8 @@ def run(args) -> int:
             raise ValueError(f"{name} {value!r} must be a finite number > 0")
     if args.seed < 0:
         raise ValueError(f"--seed {args.seed} must be >= 0")
+    from favbot_rl.io import claim_out_dir
+    claim_out_dir(args.out, "replay")
     t0 = time.perf_counter()
     rep = R.replay(args.commands, cfg, hold_s=hold, seed=args.seed, fps=fps)
     elapsed = time.perf_counter() - t0

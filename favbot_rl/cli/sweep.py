@@ -66,6 +66,8 @@ def run(args) -> int:
     if args.trials < 1:
         raise ValueError(f"--trials must be >= 1, got {args.trials}")
     cfg = load_robot(args.robot)
+    from favbot_rl.io import claim_out_dir
+    claim_out_dir(args.out, "sweep")
     if args.noise_free:
         return run_noise_free(cfg, args)
     t0 = time.perf_counter()

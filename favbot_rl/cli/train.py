@@ -138,6 +138,8 @@ def run_sb3(args) -> int:
     from favbot_rl.agents import sb3_train
 
     cfg, out, resume = resolve_sb3(args)
+    sb3_train.resolve_env_config(cfg)   # refuses a bad env setting before the folder is claimed
+    claim(out, resume)
     print(f"favbot-rl train: {cfg.algo} on {cfg.env_id}, {cfg.total_timesteps:,} env steps, "
           f"{cfg.num_envs} envs, seed {cfg.seed} -> {out}" + (" (resumed)" if resume else ""))
     t0 = time.perf_counter()
@@ -146,6 +148,12 @@ def run_sb3(args) -> int:
     dt = time.perf_counter() - t0
     print(f"done: {model.num_timesteps:,} env steps; {dt:.1f} s wall -> {out / sb3_train.MODEL_FILE}")
     return 0
+
+
+def claim(out: Path, resume: bool) -> None:
+    """The run folder, checked and marked before any work (``favbot_rl.io.claim_out_dir``)."""
+    from favbot_rl.io import claim_out_dir
+    claim_out_dir(out, "train", flag="--resume" if resume else "--out", resume=resume, fresh=not resume)
 
 
 def _is_sb3(args) -> bool:
@@ -169,7 +177,7 @@ def run(args) -> int:
 
     cfg, out, resume = resolve(args)
     env_cfg = resolve_env_config(cfg)
-    out.mkdir(parents=True, exist_ok=True)
+    claim(out, resume)
     save(cfg, out / "config.yaml")
     save(env_cfg, out / "env_config.yaml")
     writer = None

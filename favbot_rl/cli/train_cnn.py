@@ -92,8 +92,8 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--images {args.images} is too few for a {args.val_fraction} "
                          "validation split (need at least one image on each side)")
     out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise ValueError(f"--out {out} exists and is not a folder")
+    from favbot_rl.io import claim_out_dir
+    claim_out_dir(out, "train-cnn")
 
     import torch
 
