@@ -119,13 +119,26 @@ def check_action_duration(duration_s: Any, what: str = "duration") -> float:
     """``duration_s`` as a duration the env's actions can drive: a multiple of 100 ms in
     0.1..5 s (``DURATION_ACTION_MAX_S``; the firmware's own limit is 25.5 s), else
     ``ConfigError`` naming it and the range."""
-    n = duration_to_units(duration_s, what)
+    if isinstance(duration_s, numbers.Real) and not isinstance(duration_s, bool) \
+            and math.isfinite(duration_s) and duration_s > DURATION_ACTION_MAX_S + 1e-6:
+        n = N_DURATION + 1   # too long (also past the firmware's 25.5 s): one message for both
+    else:
+        n = duration_to_units(duration_s, what)
     if n > N_DURATION:
         raise ConfigError(f"{what} {duration_s!r} s is longer than the env's duration actions "
                           f"reach; valid: multiples of {DURATION_UNIT_S} s from {DURATION_UNIT_S} to "
                           f"{DURATION_ACTION_MAX_S:.1f} s (the firmware allows up to "
                           f"{DURATION_MAX_UNITS * DURATION_UNIT_S:.1f} s)")
     return n * DURATION_UNIT_S
+
+
+def check_drivable_table(table: "ActuationTable", what: str = "table") -> "ActuationTable":
+    """``table`` if the env's duration actions can drive every mode's duration
+    (``check_action_duration``, naming the mode), else ``ConfigError``. A table itself may hold
+    up to the firmware's 25.5 s (``ModeSetting``); a table the simulator drives may not."""
+    for mode in Mode:
+        check_action_duration(table[mode].duration_s, f"{what}: {mode.key}.duration_s")
+    return table
 
 
 def encode_setting(freq_khz, duration_s) -> np.ndarray:
@@ -138,7 +151,8 @@ def encode_setting(freq_khz, duration_s) -> np.ndarray:
     if np.any(j >= N_DURATION) or np.any(j < 0):
         bad = sorted({float(d) for d in np.atleast_1d(dur[(j >= N_DURATION) | (j < 0)])})
         raise ConfigError(f"durations {bad} s are outside the env's duration action range "
-                          f"{DURATION_UNIT_S}..{DURATION_ACTION_MAX_S:.1f} s")
+                          f"{DURATION_UNIT_S}..{DURATION_ACTION_MAX_S:.1f} s (the firmware allows up to "
+                          f"{DURATION_MAX_UNITS * DURATION_UNIT_S:.1f} s)")
     k = freq.astype(np.int32) - FREQ_MIN_KHZ
     if np.any(k < 0) or np.any(k >= N_FREQ):
         raise ConfigError(f"frequencies {np.atleast_1d(freq).tolist()} kHz outside "

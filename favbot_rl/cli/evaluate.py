@@ -21,8 +21,9 @@ def register(sub) -> None:
                                                        "(ignored by --controller policy)")
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--scenario", default="static",
-                   help="static | moving | a ScenarioConfig YAML path (configs/scenario/)")
+    p.add_argument("--scenario", default=None,
+                   help="static | moving | a ScenarioConfig YAML path (configs/scenario/); default: "
+                        "static, or with --controller policy the scenario the policy was trained on")
     p.add_argument("--out", required=True, type=Path, help="output directory")
     p.set_defaults(func=run)
 
@@ -36,7 +37,7 @@ def _fmt(stat: dict, digits: int = 1) -> str:
 
 
 def run(args) -> int:
-    from favbot_rl.actuation import load_table
+    from favbot_rl.actuation import check_drivable_table, load_table
     from favbot_rl.analysis.evaluate import evaluate, load_scenario
     from favbot_rl.control.registry import make_controller
     from favbot_rl.io import atomic_write_json, claim_out_dir
@@ -46,15 +47,16 @@ def run(args) -> int:
     if args.seed < 0:
         raise ValueError(f"--seed must be an integer >= 0, got {args.seed}")
     env_cfg, extra = None, {}
+    from favbot_rl.config import to_dict
+
     if args.controller == "policy":
-        from favbot_rl.config import to_dict
         from favbot_rl.control.learned import policy_controller, shipped_policies
 
         if args.policy is None:
             raise ValueError("--controller policy needs --policy NAME|PATH; shipped policies: "
                              f"{shipped_policies()}")
         controller, pol = policy_controller(args.policy)
-        env_cfg = pol.env_cfg        # the env it was trained in (the scenario is --scenario's)
+        env_cfg = pol.env_cfg        # the env it was trained in (and its scenario unless --scenario)
         extra = {"policy": pol.name, "policy_env_id": pol.cfg.env_id,
                  "policy_action_mode": pol.env_cfg.action_mode,
                  "policy_fixed_duration_s": pol.env_cfg.duration_s
@@ -65,18 +67,28 @@ def run(args) -> int:
             raise ValueError("--policy is only for --controller policy")
         controller = make_controller(args.controller)   # ValueError lists the valid names
     table = load_table(args.actuation)               # ConfigError (a ValueError) lists set1, set2
-    scenario = load_scenario(args.scenario)
+    if args.controller != "policy":
+        check_drivable_table(table, f"--actuation {args.actuation}")
+    if args.controller == "policy" and args.scenario is None:
+        scenario, scenario_name = pol.env_cfg.scenario, "the policy's training scenario"
+        print(f"evaluate: scenario = the one {pol.name} was trained on (give --scenario to override)")
+    else:
+        scenario_name = args.scenario or "static"
+        scenario = load_scenario(scenario_name)
+        if args.controller == "policy" and scenario != pol.env_cfg.scenario:
+            print(f"evaluate: scenario = --scenario {scenario_name}, not the one {pol.name} was trained on")
     claim_out_dir(args.out, "evaluate")   # before any work: a file, read-only or another run is refused
     t0 = time.perf_counter()
     metrics = evaluate(controller, table, args.episodes, args.seed, scenario, env_cfg)
     metrics.update(extra)
     metrics["wall_s_incl_compile"] = time.perf_counter() - t0
     metrics["actuation_name"] = str(args.actuation) if args.controller != "policy" else None
-    metrics["scenario_name"] = str(args.scenario)
+    metrics["scenario_name"] = str(scenario_name)
+    metrics["scenario"] = to_dict(scenario)
     path = atomic_write_json(args.out / "metrics.json", metrics)
     sr = metrics["success_rate"]
     what = controller.name if args.controller == "policy" else f"{args.controller} / {args.actuation}"
-    print(f"evaluate {what} / {args.scenario}: {args.episodes} episodes "
+    print(f"evaluate {what} / {scenario_name}: {args.episodes} episodes "
           f"in {metrics['wall_s_incl_compile']:.1f} s (incl. compile) -> {path}")
     print(f"  success {sr['mean']:.3f} [{sr['ci95'][0]:.3f}, {sr['ci95'][1]:.3f}]; mission time "
           f"{_fmt(metrics['mission_time_s'])} s; energy {_fmt(metrics['energy_j'])} J; cycles "
