@@ -110,6 +110,18 @@ def _rollout(key: jax.Array, p: RobotParams, perturb_scale, freq, dt, start):
     return poses, path.twist.reshape(freq.shape[0], -1, 3)[:, 0]
 
 
+def check_log(commands: str | Path, hold_s: float = DEFAULT_HOLD_S, fps: float = DEFAULT_FPS) -> int:
+    """Validate a command log for ``replay`` without simulating (cheap: parse, firmware,
+    frame count); returns the number of actuations, ``ValueError`` naming the problem."""
+    fw = _load_log(commands)
+    schedule = fw.actuation_schedule(float(hold_s))
+    if not schedule:
+        raise ValueError("the command log has no actuation (no command 1..100) to replay; "
+                         + ("it is empty" if not fw.state.events else "only registrations"))
+    _frames(schedule, float(fps))
+    return len(schedule)
+
+
 def replay(commands: str | Path, cfg: RobotConfig, hold_s: float = DEFAULT_HOLD_S,
            seed: int = 0, fps: float = DEFAULT_FPS, perturb_scale: float = 1.0) -> Replay:
     """Run the characterisation actuations of a command log in simulation.

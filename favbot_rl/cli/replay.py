@@ -41,6 +41,7 @@ def run(args) -> int:
             raise ValueError(f"{name} {value!r} must be a finite number > 0")
     if args.seed < 0:
         raise ValueError(f"--seed {args.seed} must be >= 0")
+    R.check_log(args.commands, hold, fps)   # the log's errors (naming the line) before any folder
     from favbot_rl.io import claim_out_dir
     claim_out_dir(args.out, "replay")
     t0 = time.perf_counter()

@@ -66,6 +66,8 @@ def run(args) -> int:
     if args.trials < 1:
         raise ValueError(f"--trials must be >= 1, got {args.trials}")
     cfg = load_robot(args.robot)
+    if args.noise_free and not 0.0 < args.step_khz <= 1.0:
+        raise ValueError(f"--step-khz must be in (0, 1] kHz, got {args.step_khz!r}")
     from favbot_rl.io import claim_out_dir
     claim_out_dir(args.out, "sweep")
     if args.noise_free:
