@@ -98,13 +98,20 @@ def main(argv=None) -> int:
     steps = str(args.updates * 32)
     log = open(work / "log.txt", "w")
     t0 = time.perf_counter()
-    subprocess.run(_cmd("--config", str(cfg), "--timesteps", steps, "--out", str(work / "ref")),
-                   check=True, stdout=log, stderr=subprocess.STDOUT, env=_env(), cwd=ROOT)
+    # the uninterrupted reference, timed from the compiled chunk to its exit: the window kills fall in
+    proc = subprocess.Popen(_cmd("--config", str(cfg), "--timesteps", steps, "--out", str(work / "ref")),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=_env(), cwd=ROOT)
+    t_compiled = None
+    for line in proc.stdout:
+        log.write(line)
+        if "compiled the update chunk" in line:
+            t_compiled = time.monotonic()
+    if proc.wait() != 0 or t_compiled is None:
+        _fail("the reference run failed (see log)")
+    train_s = time.monotonic() - t_compiled
     ref = curve(work / "ref")
     ref_s = time.perf_counter() - t0
-    train_s = max(json.loads((work / "ref" / "metrics.json").read_text())["rows"][-1]["perf/wall_s"] -
-                  json.loads((work / "ref" / "metrics.json").read_text())["rows"][0]["perf/wall_s"], 0.5)
-    print(f"reference: {len(ref)} updates in {ref_s:.1f} s ({train_s:.2f} s of training after compile)")
+    print(f"reference: {len(ref)} updates in {ref_s:.1f} s ({train_s:.2f} s from the compiled chunk to exit: kills fall in that window)")
     run = work / "killed"
     kills, ok, pending = 0, 0, []   # pending: kills of the current run, judged when it finishes
     while kills < args.kills or pending:

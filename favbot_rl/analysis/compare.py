@@ -77,7 +77,7 @@ def kind_summary(rows: list[dict]) -> list[dict]:
         rel = [100 * (x - set1[robot]) / set1[robot] for x in t] if set1.get(robot) else []
         out.append({"robot": robot, "kind": kind, "seeds": [r.get("train_seed") for r in rs],
                     "policies": [r["label"] for r in rs], "success_rate": rate_ci(sr),
-                    "success_range": [min(sr), max(sr)], "mission_time_s": mean_ci(t),
+                    "success_range": [min(sr), max(sr)], "mission_time_s": mean_ci(t, positive=True),
                     "time_range": [min(t), max(t)] if t else [None, None],
                     "vs_set1_time": mean_ci(rel)})
     return out

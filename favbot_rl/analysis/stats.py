@@ -1,4 +1,10 @@
-"""Confidence intervals for evaluation metrics: Student-t for means, Wilson for rates."""
+"""Confidence intervals for evaluation metrics: Student-t for means, Wilson for rates.
+
+Quantities that cannot be negative (times, energies, counts, distances) take
+``mean_ci(x, positive=True)``: the t interval is built for ``log(mean)`` (delta method,
+standard error ``se / mean``) and mapped back, ``[mean / f, mean * f]`` with
+``f = exp(t * se / mean)``, so it contains the mean and never goes below zero (a plain t
+interval of 3 seeds gave ``98.7 [-120.4, 317.7]`` s)."""
 
 from __future__ import annotations
 
@@ -8,8 +14,10 @@ import numpy as np
 from scipy import stats
 
 
-def mean_ci(x) -> dict:
-    """Mean, Student-t 95 % CI of the mean, sd and n of ``x`` (CI null for n < 2)."""
+def mean_ci(x, positive: bool = False) -> dict:
+    """Mean, Student-t 95 % CI of the mean, sd and n of ``x`` (CI null for n < 2);
+    ``positive``: ``x`` cannot be negative, the interval is taken on the log scale (module
+    docstring) and stays within [0, inf)."""
     x = np.asarray(x, np.float64)
     n = int(x.size)
     if n == 0:
@@ -19,6 +27,13 @@ def mean_ci(x) -> dict:
         return {"mean": mean, "ci95": [None, None], "sd": None, "n": n}
     sd = float(x.std(ddof=1))
     half = float(stats.t.ppf(0.975, n - 1)) * sd / math.sqrt(n)
+    if positive:
+        if np.any(x < 0):
+            raise ValueError(f"mean_ci(positive=True) of data with negative values (min {x.min()!r})")
+        if mean == 0.0:
+            return {"mean": mean, "ci95": [0.0, 0.0], "sd": sd, "n": n, "ci_scale": "log"}
+        f = math.exp(min(half / mean, 700.0))
+        return {"mean": mean, "ci95": [mean / f, mean * f], "sd": sd, "n": n, "ci_scale": "log"}
     return {"mean": mean, "ci95": [mean - half, mean + half], "sd": sd, "n": n}
 
 

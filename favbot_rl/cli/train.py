@@ -22,9 +22,24 @@ DEFAULT_CONFIGS = {"favbot/FAVbot-v0": "ppo_jax", "favbot/FAVbotDuration-v0": "p
                    "favbot/FAVbotDurationFlat-v0": "ppo_jax", "favbot/FAVbotModes-v0": "ppo_jax"}
 
 
+def _epilog() -> str:
+    """Env ids, train config names and the defaults, for ``--help`` (no JAX import)."""
+    from favbot_rl.config import CONFIG_ROOT
+
+    names = sorted(p.stem for p in (CONFIG_ROOT / "train").glob("*.yaml"))
+    envs = "\n".join(f"  {e:30s} default --config {c} (ppo-jax)" for e, c in DEFAULT_CONFIGS.items())
+    return (f"env ids (--env):\n{envs}\n"
+            f"train configs (--config NAME, configs/train/NAME.yaml, or a YAML path):\n  {', '.join(names)}\n"
+            "defaults: --algo ppo-jax; --env favbot/FAVbot-v0; --config per env as above\n"
+            "  (ppo-sb3: ppo_sb3, dqn-sb3: dqn_sb3); --timesteps / --seed: the config's")
+
+
 def register(sub) -> None:
+    import argparse
+
     p = sub.add_parser("train", help="train a policy (JAX PPO) with checkpoints and TensorBoard logs",
-                       description=__doc__.split("\n\n")[0])
+                       description=__doc__.split("\n\n")[0], epilog=_epilog(),
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--algo", default=None,
                    help=f"one of {list(ALGOS)} (default ppo-jax; with --resume, the run's)")
     p.add_argument("--env", default=None, help="env id (default: the config's env_id, favbot/FAVbot-v0)")

@@ -49,11 +49,11 @@ def summarize(grid: Grid, out: str | Path) -> dict:
     for pid, p in points.items():
         row = {"id": pid, "point": p["point"], "seeds": p["seeds"], "done": p["done"],
                "failed": p["failed"], "missing": p["missing"],
-               "success_rate": rate_ci(p["_sr"]), "mission_time_s": mean_ci(p["_t"]),
-               "energy_j": mean_ci(p["_e"])}
+               "success_rate": rate_ci(p["_sr"]), "mission_time_s": mean_ci(p["_t"], positive=True),
+               "energy_j": mean_ci(p["_e"], positive=True)}
         if p["_tw"]:
-            row["train_wall_s"] = mean_ci(p["_tw"])
-            row["train_env_steps"] = mean_ci(p["_ts"])
+            row["train_wall_s"] = mean_ci(p["_tw"], positive=True)
+            row["train_env_steps"] = mean_ci(p["_ts"], positive=True)
         rows.append(row)
     return {"name": grid.name, "axes": grid.axes, "base": grid.base, "seeds": list(grid.seeds),
             "ci_method": "mean over seeds of each seed's metric; Student-t 95 % CI across seeds "

@@ -62,11 +62,17 @@ def draw_episode(ax, ro, i: int, heading_len_cm: float = 2.5) -> None:
             ax.annotate(str(k + 1), p[:2], textcoords="offset points", xytext=(6, 6), fontsize=9)
 
 
-def _mode_legend(ax):
+def _mode_legend(ax, fig=None):
+    """The motion-mode colours: inside ``ax``, or (``fig``) one row under the figure's panels,
+    where it covers neither data nor axis labels."""
     from matplotlib.lines import Line2D
 
     handles = [Line2D([], [], c=c, lw=2, label=m.name) for m, c in MODE_COLOURS.items()]
-    ax.legend(handles=handles, fontsize=8, loc="best")
+    if fig is None:
+        ax.legend(handles=handles, fontsize=8, loc="best")
+        return
+    fig.legend(handles=handles, fontsize=8, loc="upper center", ncol=len(handles), frameon=False,
+               bbox_to_anchor=(0.5, 0.0), bbox_transform=fig.transFigure)
 
 
 def plot_trajectories(ro, episodes, path, titles=None, suptitle: str = "") -> None:
@@ -82,7 +88,8 @@ def plot_trajectories(ro, episodes, path, titles=None, suptitle: str = "") -> No
         ax.set_title(titles[k] if titles else f"episode {i}: {int(ro.cycles[i])} cycles, "
                      f"{ro.time_s[i, ro.cycles[i]]:.0f} s, {status}", fontsize=9)
         ax.grid(alpha=0.3)
-    _mode_legend(axes[0][0])
+    fig.tight_layout()
+    _mode_legend(axes[0][0], fig)
     if suptitle:
         fig.suptitle(suptitle)
     _save(fig, path)
@@ -147,9 +154,11 @@ def plot_scouting(time_s, pose, freq_khz, path, title: str = "") -> None:
 
 def episode_gif(ro, i: int, path, fps: float = 4.0, size_px: int = 320, arena_half_cm: float | None = None,
                 hfov_rad: float = math.radians(60), max_frames: int = 120) -> int:
-    """Animated GIF of episode ``i`` (needs ``ro.frames``); one frame per control cycle.
-    Returns the number of frames written."""
-    import imageio.v2 as imageio
+    """Animated GIF of episode ``i`` (needs ``ro.frames``); one frame per control cycle shown
+    for ``1 / fps`` s (4 fps: 250 ms), the last held 5 times as long. Returns the number of
+    frames the GIF holds (consecutive identical images become one longer frame, as GIF
+    writers merge them anyway, so the count is what a viewer shows)."""
+    from PIL import Image
 
     from favbot_rl.envs import viewer
 
@@ -171,9 +180,21 @@ def episode_gif(ro, i: int, path, fps: float = 4.0, size_px: int = 320, arena_ha
                                     ro.frames[i, t], arena_half_cm=arena_half_cm, size_px=size_px,
                                     inset_scale=3, hfov_rad=hfov_rad)
         images.append(img)
-    images += [images[-1]] * 4   # hold the last frame
+    if not fps > 0:
+        raise ValueError(f"fps must be > 0, got {fps!r}")
+    delay_ms = int(round(1000.0 / fps))
+    frames, durations = [], []
+    for img in images:           # merge repeats: a frame's delay grows instead
+        if frames and np.array_equal(img, frames[-1]):
+            durations[-1] += delay_ms
+        else:
+            frames.append(img)
+            durations.append(delay_ms)
+    durations[-1] += 4 * delay_ms   # hold the last frame
 
     def write(tmp):
-        imageio.mimsave(tmp, images, format="GIF", duration=1.0 / fps, loop=0)
+        pil = [Image.fromarray(np.asarray(f, np.uint8)) for f in frames]
+        pil[0].save(tmp, format="GIF", save_all=True, append_images=pil[1:], duration=durations,
+                    loop=0, optimize=False, disposal=1)
     atomic_write(path, write)
-    return len(images)
+    return len(frames)
