@@ -316,9 +316,10 @@ def _predict(net: Network, p: str, q8: bool, softmax: bool) -> str:
 
     fill = {(True, "f32"): f"(int8_t){p}_sat(in[i] * {1.0 / net.in_scale:.9g}f, -128, 127)",
             (False, "u8"): "(float)in[i] / 255.0f", (False, "f32"): "in[i]"}
-    body = [f"    float logits[{n_out}];"]
+    body = [f"    float logits[{n_out}];"] + (["    int i;"] if (q8, net.input_kind) in fill else [])
+    body += [f"    if (in == NULL || probs == NULL) return {p.upper()}_ERR_NULL;"]
     if (q8, net.input_kind) in fill:
-        body += [f"    int i;\n    for (i = 0; i < {n_in}; ++i) "
+        body += [f"    for (i = 0; i < {n_in}; ++i) "
                  f"{ref(0, 's8')}[i] = {fill[q8, net.input_kind]};"]
     for op, src, dst in steps:
         c, n, a, z = op.in_shape, f"{p}_{op.name}", ref(src, op.qin), ref(dst, op.qout)
@@ -361,9 +362,14 @@ def emit_header(net: Network, prefix: str, softmax: bool = True) -> str:
              f" * Input {net.input_kind} {net.input_shape}, row-major. Layers [int8-path codes]:"
              f"\n{desc}\n * {prefix}_predict: float32. {prefix}_predict_q8: int8 weights, "
              f"8-bit activations,\n * int32 accumulators.{mixed} Not reentrant (static "
-             f"buffers).\n */\n"
+             f"buffers).\n *\n * Contract: int {prefix}_predict[_q8](in, probs): `in` (the input above) "
+             f"and `probs`\n * (room for {net.ops[-1].out_shape[0]} floats, written with the "
+             f"{'softmax probabilities' if softmax else 'logits'}) are both required;\n"
+             f" * returns the arg-max class 0..{net.ops[-1].out_shape[0] - 1}, or {guard[:-2]}_ERR_NULL "
+             f"(-1) if either pointer is NULL\n * (nothing is computed or written then).\n */\n"
              f"#ifndef {guard}\n#define {guard}\n\n#include <math.h>\n#include <stddef.h>\n"
-             f"#include <stdint.h>\n", _rt.KERNELS.replace("PFX_", prefix + "_")]
+             f"#include <stdint.h>\n\n#define {guard[:-2]}_ERR_NULL (-1)  /* a required pointer is NULL */\n",
+             _rt.KERNELS.replace("PFX_", prefix + "_")]
     for op in (op for op in net.ops if op.kind in _LINEAR):
         n = f"{prefix}_{op.name}"
         parts += [_array("float", f"{n}_w_f32", op.w), _array("float", f"{n}_b_f32", op.b)]

@@ -178,7 +178,7 @@ def _api(prefix: str, pol: Any, nvec: tuple, j_fixed: int, sha: str) -> tuple[st
            f" * int k = {prefix}_act(img, &j): the greedy action (the most likely of each head, "
            f"as\n *   favbot_rl.control.learned.greedy_env_action): drive at (k + 1) kHz, k in "
            f"0..{N_FREQ - 1}, for\n *   (j + 1) x 100 ms; {dur}.\n"
-           f" *   j may be NULL. {prefix}_act_q8: the same with conv1, conv2, torso on int8 "
+           f" *   j may be NULL; img may not ({prefix.upper()}_ERR_NULL, -1, if it is). {prefix}_act_q8: the same with conv1, conv2, torso on int8 "
            f"weights and\n *   8-bit activations (the torso's int32 accumulators dequantised to "
            f"float32), and pi in\n *   float32 on {prefix}_act's own weights (bias corrected for "
            f"the int8 layers' mean error).\n"
@@ -205,7 +205,8 @@ def _api(prefix: str, pol: Any, nvec: tuple, j_fixed: int, sha: str) -> tuple[st
                 f"float logits[{n}]) {{\n    (void){prefix}_predict{suf}(img, logits);\n}}\n"
                 f"static inline int {prefix}_act{suf}(const uint8_t img[{ROWS * COLS}], "
                 f"int *duration_index) {{\n    float logits[{n}];\n"
-                f"    {prefix}_logits{suf}(img, logits);\n"
+                f"    if ({prefix}_predict{suf}(img, logits) < 0) return {prefix.upper()}_ERR_NULL;"
+                f"   /* img NULL */\n"
                 f"    return {prefix}_decode(logits, duration_index);\n}}\n")
     return doc, api
 

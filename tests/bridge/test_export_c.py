@@ -343,3 +343,24 @@ def test_mixed_precision_errors():
     for why, layers in bad.items():
         with pytest.raises(ValueError, match="precision"):
             E.build_network(layers, sd, E.LENET_INPUT_SHAPE, calib)
+
+
+@needs_cc
+def test_null_pointers_return_the_documented_error(tmp_path):
+    """``favbot_cnn_predict(img, NULL)`` (and a NULL input) return FAVBOT_CNN_ERR_NULL, no crash;
+    the header states the contract."""
+    header = E.export_cnn(LeNet(), calib=frames(64, 5)[0])
+    assert "are both required" in header and "FAVBOT_CNN_ERR_NULL" in header
+    (tmp_path / "favbot_cnn.h").write_text(header)
+    (tmp_path / "t.c").write_text(
+        '#include "favbot_cnn.h"\n#include <stdio.h>\nint main(void) {\n'
+        "    static uint8_t img[30 * 40];\n    float p[4];\n"
+        '    printf("%d %d %d %d %d\\n", favbot_cnn_predict(img, NULL), favbot_cnn_predict_q8(img, NULL),\n'
+        "           favbot_cnn_predict(NULL, p), favbot_cnn_predict_q8(NULL, p), favbot_cnn_predict(img, p));\n"
+        "    return 0;\n}\n")
+    res = subprocess.run([CC, *FLAGS, "t.c", "-o", "t", "-lm"], cwd=tmp_path, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    out = subprocess.run(["./t"], cwd=tmp_path, capture_output=True, text=True, timeout=30)
+    assert out.returncode == 0, out.stderr
+    vals = [int(v) for v in out.stdout.split()]
+    assert vals[:4] == [-1, -1, -1, -1] and 0 <= vals[4] < 4
