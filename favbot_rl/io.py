@@ -67,12 +67,13 @@ def out_dir_kind(path: str | Path) -> str | None:
 
 
 def claim_out_dir(path: str | Path, kind: str, *, flag: str = "--out", resume: bool = False,
-                  fresh: bool = False) -> Path:
+                  fresh: bool = False, mark: bool = True) -> Path:
     """Make sure ``path`` can receive the output of command ``kind`` before any work starts,
     then mark it as ``kind``'s (``RUN_MARKER``). Refuses, with one line (``OutDirError``): a
     file; a folder (or parent) that cannot be written; a folder claimed by another command
     (or an unmarked training run, for any other command); with ``fresh`` (a new training
-    run), a non-empty folder not claimed by ``kind``. ``resume``: the folder must exist."""
+    run), a non-empty folder not claimed by ``kind``. ``resume``: the folder must exist.
+    ``mark=False``: check only, write no marker (e.g. rebuilding a summary in place)."""
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise OutDirError(f"{flag} {path} is a file, not a folder; give a folder path")
@@ -95,7 +96,7 @@ def claim_out_dir(path: str | Path, kind: str, *, flag: str = "--out", resume: b
         fd, tmp = tempfile.mkstemp(prefix=".write-test.", dir=path)
         os.close(fd)
         os.unlink(tmp)
-        if not (path / RUN_MARKER).exists():
+        if mark and not (path / RUN_MARKER).exists():
             atomic_write_json(path / RUN_MARKER, {"kind": kind, "written_by": f"favbot-rl {kind}"})
     except OSError as exc:
         raise OutDirError(f"{flag} {path} is not writable ({exc.strerror or exc}); give a folder you can "

@@ -40,7 +40,7 @@ def markdown(rows: list[dict], meta: dict) -> str:
     kinds = kind_summary(rows)
     if kinds:
         lines += ["", "Across training seeds: mean over seeds of each seed's metric, Student-t 95 % CI "
-                  "across seeds, worst and best seed; vs Set 1: mean of the seeds' mission-time "
+                  "across seeds (mission time's on the log scale), worst and best seed; vs Set 1: mean of the seeds' mission-time "
                   "changes.", "",
                   "| robot | policy kind | seeds | success | success worst / best | mission time (s) "
                   "| time worst / best | vs Set 1 time |", "|---|---|---|---|---|---|---|---|"]

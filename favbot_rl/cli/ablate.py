@@ -65,7 +65,7 @@ def run(args) -> int:
               f"{len(grid.seeds)} seeds), {len(runs)} training runs; dry run, nothing written")
         return 0
     from favbot_rl.io import claim_out_dir
-    claim_out_dir(args.out, "ablate", resume=args.summarize_only)
+    claim_out_dir(args.out, "ablate", resume=args.summarize_only, mark=not args.summarize_only)
     if args.summarize_only:
         if not (args.out / "cells").is_dir():
             raise ValueError(f"--summarize-only: {args.out} has no cells/ (nothing was run there)")

@@ -57,7 +57,8 @@ def summarize(grid: Grid, out: str | Path) -> dict:
         rows.append(row)
     return {"name": grid.name, "axes": grid.axes, "base": grid.base, "seeds": list(grid.seeds),
             "ci_method": "mean over seeds of each seed's metric; Student-t 95 % CI across seeds "
-                         "(null with < 2 seeds; success rate's clipped to [0, 1]); mission time over "
+                         "(null with < 2 seeds; success rate's clipped to [0, 1]; times, energies and "
+                         "step counts on the log scale, never negative); mission time over "
                          "successful episodes",
             "rows": rows}
 
