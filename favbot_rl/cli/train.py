@@ -126,6 +126,7 @@ def resolve_sb3(args):
             raise ValueError(f"--resume {out}: no SB3 run there (needs config.yaml and {sb3_train.MODEL_FILE})")
         if args.config is not None:
             raise ValueError("--config with --resume: a resumed run keeps its saved config.yaml")
+        sb3_train.verify_run(out)   # every file against the manifest, before anything is written
         if args.algo is not None and args.algo != saved.algo:
             raise ValueError(f"--algo {args.algo!r} differs from the resumed run's {saved.algo!r}")
         if args.env is not None and args.env != saved.env_id:

@@ -28,7 +28,7 @@ def test_kill_at_random_points_then_resume(tmp_path, capsys):
 
 
 @pytest.mark.slow
-def test_metrics_json_lagging_the_checkpoint_loses_no_row(tmp_path):
+def test_metrics_json_lagging_the_checkpoint_loses_no_row(tmp_path, capsys):
     """The kill of issue 15: after the checkpoint, before metrics.json. Simulated by putting
     back the previous metrics.json; the resumed curve is still 1..N."""
     from favbot_rl.agents import ppo
@@ -40,7 +40,10 @@ def test_metrics_json_lagging_the_checkpoint_loses_no_row(tmp_path):
     trainer = ppo.make_trainer(cfg, env_cfg)
     _, ref = ppo.train_loop(cfg, env_cfg, tmp_path / "ref", progress=False, trainer=trainer)
     out = tmp_path / "run"
-    ppo.train_loop(cfg, env_cfg, out, progress=False, trainer=trainer, max_chunks=1)
+    ppo.train_loop(cfg, env_cfg, out, progress=True, trainer=trainer, max_chunks=1)
+    cap = capsys.readouterr()
+    assert "ppo-jax: compiling the update chunk" in cap.out   # said before the bar sits at 0 %
+    assert cap.out.index("compiling") < cap.out.index("compiled the update chunk in")
     stale = (out / "metrics.json").read_text()
     ppo.train_loop(cfg, env_cfg, out, resume=True, progress=False, trainer=trainer, max_chunks=1)
     (out / "metrics.json").write_text(stale)          # metrics.json one checkpoint behind

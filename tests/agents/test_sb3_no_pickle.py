@@ -72,3 +72,22 @@ def test_manifest_checks(tmp_path):
     (d / "manifest.json").write_text("{not json")
     with pytest.raises(UnsafeRunError, match="manifest.json: not a valid manifest"):
         sb3_train.verify_run(tmp_path / "r")
+
+
+def test_tampered_run_is_refused_before_anything_is_written(tmp_path, capsys):
+    """A run folder with a manifest whose model file was swapped: one line, config untouched."""
+    run = tmp_path / "r"
+    d = run / sb3_train.MODEL_DIR
+    d.mkdir(parents=True)
+    save(load_sb3_config("ppo_sb3"), run / "config.yaml")
+    files = {}
+    for role, name in (("model", "model_1.safetensors"), ("optim", "optim_1.safetensors"), ("state", "state_1.json")):
+        (d / name).write_bytes(b"original")
+        files[role] = {"name": name, "sha256": sb3_train._sha256(d / name)}
+    (d / "manifest.json").write_text(json.dumps({"algo": "ppo-sb3", "step": 1, "files": files}))
+    (d / "model_1.safetensors").write_bytes(b"swapped")
+    before = (run / "config.yaml").read_text()
+    assert main(["train", "--resume", str(run), "--no-progress", "--no-tensorboard"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "model_1.safetensors: sha256 differs" in err[0]
+    assert (run / "config.yaml").read_text() == before and not (run / "env_config.yaml").exists()
