@@ -198,8 +198,10 @@ def test_checkpoint_round_trip_and_refusals(tmp_path):
         checkpoint.restore(tmp_path, {**tree, "c": jnp.zeros(1)})
     npz = checkpoint.latest(tmp_path)
     npz.write_bytes(npz.read_bytes()[:-10] + b"0123456789")
-    with pytest.raises(checkpoint.CheckpointError, match="corrupt"):
-        checkpoint.restore(tmp_path, tree)
+    with pytest.raises(checkpoint.CheckpointError, match="ckpt_00000005.npz: corrupt"):
+        checkpoint.restore(npz, tree)
+    _, meta = checkpoint.restore(tmp_path, tree)   # the directory falls back to the intact one
+    assert meta["update"] == 4
     with pytest.raises(checkpoint.CheckpointError, match="no checkpoint"):
         checkpoint.restore(tmp_path / "empty", tree)
     assert not list(tmp_path.glob(".*.tmp"))  # atomic writes leave no temp files
