@@ -19,7 +19,10 @@ from pathlib import Path
 ALGOS = ("ppo-jax", "ppo-sb3", "dqn-sb3")
 #: default train config per env id for --algo ppo-jax
 DEFAULT_CONFIGS = {"favbot/FAVbot-v0": "ppo_jax", "favbot/FAVbotDuration-v0": "ppo_jax_duration",
-                   "favbot/FAVbotDurationFlat-v0": "ppo_jax", "favbot/FAVbotModes-v0": "ppo_jax"}
+                   "favbot/FAVbotDurationFlat-v0": "ppo_jax", "favbot/FAVbotModes-v0": "ppo_jax",
+                   # benchmark tasks: MultiDiscrete([100, 50]) frequency + duration actions
+                   **{f"favbot/Bench-{t}-v0": "ppo_jax_duration"
+                      for t in ("Static", "Far", "OtherSide", "InView", "Moving", "Train")}}
 
 
 def _epilog() -> str:

@@ -69,6 +69,9 @@ CATALOG = [
     ("config", "scenario-unknown-key", ["evaluate", "--scenario", "{IN}", "--out", "{OUT}"], "distanse_cm: [1, 2]\n"),
     ("config", "scenario-unknown-name", ["evaluate", "--scenario", "nowhere", "--out", "{OUT}"], None),
     ("config", "grid-unknown-key", ["ablate", "{IN}", "--out", "{OUT}"], grid("  colour: [red]\n")),
+    ("config", "evaluate-set-unknown-key", ["evaluate", "--set", "env.colour=red", "--out", "{OUT}"], None),
+    ("config", "evaluate-set-ill-typed", ["evaluate", "--set", "env.max_time_s=soon", "--out", "{OUT}"], None),
+    ("config", "evaluate-set-no-equals", ["evaluate", "--set", "env.max_time_s", "--out", "{OUT}"], None),
     # ------------------------------------------------------------------ YAML syntax
     ("yaml", "train-config", ["train", "--config", "{IN}", "--out", "{OUT}"], "lr: [0.1\n"),
     ("yaml", "actuation-table", ["evaluate", "--actuation", "{IN}", "--out", "{OUT}"], "straight: {freq_khz: 5\n"),
@@ -158,6 +161,9 @@ CATALOG = [
     ("arguments", "train-cnn-images-0", ["train-cnn", "--images", "0", "--out", "{OUT}"], None),
     ("arguments", "train-cnn-val-fraction", ["train-cnn", "--val-fraction", "1.5", "--out", "{OUT}"], None),
     ("arguments", "export-policy-unknown", ["export", "--policy", "nope", "--out", "{OUT}"], None),
+    ("arguments", "benchmark-episodes-0", ["benchmark", "--episodes", "0", "--out", "{OUT}"], None),
+    ("arguments", "tune-table-episodes-0", ["tune-table", "--episodes", "0", "--out", "{OUT}/t.yaml"], None),
+    ("arguments", "make-table-no-sweep", ["make-table", "--sweep", "/nonexistent.json", "--out", "{OUT}/t.yaml"], None),
     ("arguments", "unknown-command", ["frobnicate"], None),
     ("arguments", "unknown-option", ["evaluate", "--episodez", "3", "--out", "{OUT}"], None),
 ]
