@@ -98,20 +98,22 @@ def main(argv=None) -> int:
     steps = str(args.updates * 32)
     log = open(work / "log.txt", "w")
     t0 = time.perf_counter()
-    # the uninterrupted reference, timed from the compiled chunk to its exit: the window kills fall in
+    # the uninterrupted reference, timed from the compiled chunk to its "done:" line: the kill window
     proc = subprocess.Popen(_cmd("--config", str(cfg), "--timesteps", steps, "--out", str(work / "ref")),
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=_env(), cwd=ROOT)
-    t_compiled = None
+    t_compiled = t_done = None
     for line in proc.stdout:
         log.write(line)
         if "compiled the update chunk" in line:
             t_compiled = time.monotonic()
-    if proc.wait() != 0 or t_compiled is None:
+        elif line.startswith("done:"):   # printed after the last checkpoint: the loop's end
+            t_done = time.monotonic()
+    if proc.wait() != 0 or t_compiled is None or t_done is None:
         _fail("the reference run failed (see log)")
-    train_s = time.monotonic() - t_compiled
+    train_s = t_done - t_compiled
     ref = curve(work / "ref")
     ref_s = time.perf_counter() - t0
-    print(f"reference: {len(ref)} updates in {ref_s:.1f} s ({train_s:.2f} s from the compiled chunk to exit: kills fall in that window)")
+    print(f"reference: {len(ref)} updates in {ref_s:.1f} s ({train_s:.2f} s from the compiled chunk to the end of training: kills fall in that window)")
     run = work / "killed"
     kills, ok, pending = 0, 0, []   # pending: kills of the current run, judged when it finishes
     while kills < args.kills or pending:
