@@ -211,25 +211,26 @@ def summarize(ep: dict[str, np.ndarray], max_time_s: float | None = None) -> dic
     n = int(ep["success"].size)
     k = int(ep["success"].sum())
     twf = {} if max_time_s is None else {"time_with_failures_s": {
-        **mean_ci(time_with_failures(ep, max_time_s)),
+        **mean_ci(time_with_failures(ep, max_time_s), positive=True),
         "over": f"every episode, failures counted at the time limit ({float(max_time_s):g} s)"}}
     return {
         "episodes": n,
         "success_rate": {"mean": k / n, "ci95": wilson_ci(k, n), "n": n, "successes": k},
-        "mission_time_s": {**mean_ci(ep["time_s"][ep["success"]]), "over": "successful episodes"},
+        "mission_time_s": {**mean_ci(ep["time_s"][ep["success"]], positive=True), "over": "successful episodes"},
         **twf,
-        "energy_j": mean_ci(ep["energy_j"]),
-        "cycles": mean_ci(ep["cycles"]),
-        "search_cycles": mean_ci(ep["search_cycles"]),
-        "initial_search_cycles": mean_ci(ep["initial_search_cycles"]),
-        "turn_reversals_per_episode": mean_ci(ep["turn_reversals"]),
-        "final_distance_cm": {**mean_ci(ep["final_distance_cm"]),
+        "energy_j": mean_ci(ep["energy_j"], positive=True),
+        "cycles": mean_ci(ep["cycles"], positive=True),
+        "search_cycles": mean_ci(ep["search_cycles"], positive=True),
+        "initial_search_cycles": mean_ci(ep["initial_search_cycles"], positive=True),
+        "turn_reversals_per_episode": mean_ci(ep["turn_reversals"], positive=True),
+        "final_distance_cm": {**mean_ci(ep["final_distance_cm"], positive=True),
                               "median": float(np.median(ep["final_distance_cm"]))},
-        "placements_reached": mean_ci(ep["placements_reached"]),
+        "placements_reached": mean_ci(ep["placements_reached"], positive=True),
         "truncated": int((ep["done"] & ~ep["success"]).sum()),
         "cycle_cap_hit": int((~ep["done"]).sum()),
         "ci_method": "success_rate: Wilson score 95 %; others: Student-t 95 % CI of the mean "
-                     "over episodes (mission_time_s over successful episodes only; "
+                     "over episodes, on the log scale (never negative: favbot_rl.analysis.stats) "
+                     "(mission_time_s over successful episodes only; "
                      "time_with_failures_s over every episode, failures at the time limit)",
     }
 

@@ -63,6 +63,8 @@ def run(args) -> int:
         over.update(controllers=tuple(c for c in fixed if c.name in args.controllers),
                     learned=tuple(k for k in learned if k.name in args.controllers), shipped_policies=False)
     cfg = dataclasses.replace(cfg, **over)
+    from favbot_rl.io import claim_out_dir
+    claim_out_dir(args.out, "benchmark")   # before any work: a file, read-only or another run is refused
     t0 = time.perf_counter()
     command = (f"favbot-rl benchmark --out {args.out} --config {args.config} --episodes {cfg.episodes} "
                f"--seed {cfg.seed}" + "".join(f" --test-set {t}" for t in args.test_sets or [])

@@ -39,6 +39,8 @@ def run(args) -> int:
     rule = TableRule(args.straight_min_radius, args.turn_speed_fraction, args.search_max_radius,
                      args.search_direction, args.durations)
     table = table_from_sweep(load_sweep(args.sweep), rule)
+    from favbot_rl.io import check_out_file
+    check_out_file(args.out)
     cmd = (f"favbot-rl make-table --sweep {args.sweep} --out {args.out} --straight-min-radius "
            f"{rule.straight_min_radius_cm:g} --turn-speed-fraction {rule.turn_speed_fraction:g} "
            f"--search-max-radius {rule.search_max_radius_cm:g} --search-direction {rule.search_direction} "

@@ -19,12 +19,30 @@ from pathlib import Path
 ALGOS = ("ppo-jax", "ppo-sb3", "dqn-sb3")
 #: default train config per env id for --algo ppo-jax
 DEFAULT_CONFIGS = {"favbot/FAVbot-v0": "ppo_jax", "favbot/FAVbotDuration-v0": "ppo_jax_duration",
-                   "favbot/FAVbotDurationFlat-v0": "ppo_jax", "favbot/FAVbotModes-v0": "ppo_jax"}
+                   "favbot/FAVbotDurationFlat-v0": "ppo_jax", "favbot/FAVbotModes-v0": "ppo_jax",
+                   # benchmark tasks: MultiDiscrete([100, 50]) frequency + duration actions
+                   **{f"favbot/Bench-{t}-v0": "ppo_jax_duration"
+                      for t in ("Static", "Far", "OtherSide", "InView", "Moving", "Train")}}
+
+
+def _epilog() -> str:
+    """Env ids, train config names and the defaults, for ``--help`` (no JAX import)."""
+    from favbot_rl.config import CONFIG_ROOT
+
+    names = sorted(p.stem for p in (CONFIG_ROOT / "train").glob("*.yaml"))
+    envs = "\n".join(f"  {e:30s} default --config {c} (ppo-jax)" for e, c in DEFAULT_CONFIGS.items())
+    return (f"env ids (--env):\n{envs}\n"
+            f"train configs (--config NAME, configs/train/NAME.yaml, or a YAML path):\n  {', '.join(names)}\n"
+            "defaults: --algo ppo-jax; --env favbot/FAVbot-v0; --config per env as above\n"
+            "  (ppo-sb3: ppo_sb3, dqn-sb3: dqn_sb3); --timesteps / --seed: the config's")
 
 
 def register(sub) -> None:
+    import argparse
+
     p = sub.add_parser("train", help="train a policy (JAX PPO) with checkpoints and TensorBoard logs",
-                       description=__doc__.split("\n\n")[0])
+                       description=__doc__.split("\n\n")[0], epilog=_epilog(),
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--algo", default=None,
                    help=f"one of {list(ALGOS)} (default ppo-jax; with --resume, the run's)")
     p.add_argument("--env", default=None, help="env id (default: the config's env_id, favbot/FAVbot-v0)")
@@ -71,8 +89,8 @@ def resolve(args):
         out = args.resume
         if args.out is not None and args.out.resolve() != out.resolve():
             raise ValueError(f"--out {args.out} differs from --resume {out}; give only --resume")
-        if not (out / "config.yaml").exists() or not (out / "checkpoints" / "latest.json").exists():
-            raise ValueError(f"--resume {out}: no run there (needs config.yaml and checkpoints/latest.json)")
+        if not (out / "config.yaml").exists() or not list((out / "checkpoints").glob("ckpt_*.npz")):
+            raise ValueError(f"--resume {out}: no run there (needs config.yaml and checkpoints/ckpt_*.npz)")
         if args.config is not None:
             raise ValueError("--config with --resume: a resumed run keeps its saved config.yaml")
         saved = load_ppo_config(out / "config.yaml")
@@ -111,6 +129,7 @@ def resolve_sb3(args):
             raise ValueError(f"--resume {out}: no SB3 run there (needs config.yaml and {sb3_train.MODEL_FILE})")
         if args.config is not None:
             raise ValueError("--config with --resume: a resumed run keeps its saved config.yaml")
+        sb3_train.verify_run(out)   # every file against the manifest, before anything is written
         if args.algo is not None and args.algo != saved.algo:
             raise ValueError(f"--algo {args.algo!r} differs from the resumed run's {saved.algo!r}")
         if args.env is not None and args.env != saved.env_id:
@@ -120,7 +139,8 @@ def resolve_sb3(args):
         return saved.replace(**overrides) if overrides else saved, out, True
     if args.out is None:
         raise ValueError("--out DIR is required (or --resume DIR)")
-    if (args.out / sb3_train.MODEL_FILE).exists() or (args.out / "checkpoints" / "latest.json").exists():
+    if any((args.out / n).exists() for n in (sb3_train.MODEL_FILE, *sb3_train.PICKLED_FILES,
+                                             "checkpoints/latest.json")):
         raise ValueError(f"--out {args.out} already holds a run; use --resume {args.out} or a new --out")
     if args.env is not None:
         sb3_train.check_env(args.algo, args.env)
@@ -137,6 +157,8 @@ def run_sb3(args) -> int:
     from favbot_rl.agents import sb3_train
 
     cfg, out, resume = resolve_sb3(args)
+    sb3_train.resolve_env_config(cfg)   # refuses a bad env setting before the folder is claimed
+    claim(out, resume)
     print(f"favbot-rl train: {cfg.algo} on {cfg.env_id}, {cfg.total_timesteps:,} env steps, "
           f"{cfg.num_envs} envs, seed {cfg.seed} -> {out}" + (" (resumed)" if resume else ""))
     t0 = time.perf_counter()
@@ -147,12 +169,19 @@ def run_sb3(args) -> int:
     return 0
 
 
+def claim(out: Path, resume: bool) -> None:
+    """The run folder, checked and marked before any work (``favbot_rl.io.claim_out_dir``)."""
+    from favbot_rl.io import claim_out_dir
+    claim_out_dir(out, "train", flag="--resume" if resume else "--out", resume=resume, fresh=not resume)
+
+
 def _is_sb3(args) -> bool:
     from favbot_rl.agents import sb3_train
 
     if args.algo in sb3_train.SB3_ALGOS:
         return True
-    return args.algo is None and args.resume is not None and (args.resume / sb3_train.MODEL_FILE).exists()
+    return args.algo is None and args.resume is not None and any(
+        (args.resume / n).exists() for n in (sb3_train.MODEL_FILE, *sb3_train.PICKLED_FILES))
 
 
 def run(args) -> int:
@@ -167,7 +196,7 @@ def run(args) -> int:
 
     cfg, out, resume = resolve(args)
     env_cfg = resolve_env_config(cfg)
-    out.mkdir(parents=True, exist_ok=True)
+    claim(out, resume)
     save(cfg, out / "config.yaml")
     save(env_cfg, out / "env_config.yaml")
     writer = None
@@ -175,9 +204,8 @@ def run(args) -> int:
         from torch.utils.tensorboard import SummaryWriter
         purge = None
         if resume:
-            import json
-            latest = json.loads((out / "checkpoints" / "latest.json").read_text())["name"]
-            purge = int(json.loads((out / "checkpoints" / f"{latest}.json").read_text())["meta"]["env_steps"]) + 1
+            from favbot_rl.agents import checkpoint
+            purge = int(checkpoint.find_intact(out / "checkpoints")[1]["meta"]["env_steps"]) + 1
         writer = SummaryWriter(str(out / "tb"), purge_step=purge)
     print(f"favbot-rl train: ppo-jax on {cfg.env_id}, {cfg.num_updates} updates x {cfg.batch_size} "
           f"env steps, seed {cfg.seed} -> {out}" + (" (resumed)" if resume else ""))

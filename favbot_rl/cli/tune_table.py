@@ -50,6 +50,9 @@ def run(args) -> int:
             raise ValueError(f"--{name.replace('_', '-')} must be >= {1 if name == 'episodes' else 0}, got {v}")
     sets = ([f"env.robot={args.robot}"] if args.robot else []) + list(args.sets)
     tasks = args.task or ["static"]
+    from favbot_rl.io import check_out_file
+    check_out_file(args.out)                       # before the trials: a folder or unwritable place
+    check_out_file(args.out.with_suffix(".trials.json"))
     t0 = time.perf_counter()
 
     def progress(i, value, table):
