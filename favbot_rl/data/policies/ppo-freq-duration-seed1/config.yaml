@@ -13,6 +13,9 @@ scenario:
   - 15.0
   - 35.0
   robot_randomization: 1.0
+  f0_scale_range:
+  - 1.0
+  - 1.0
   brightness_jitter: 0.05
   contrast_jitter: 0.1
 max_time_s: null

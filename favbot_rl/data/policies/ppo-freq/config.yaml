@@ -13,10 +13,16 @@ scenario:
   - 15.0
   - 35.0
   robot_randomization: 1.0
+  f0_scale_range:
+  - 1.0
+  - 1.0
   brightness_jitter: 0.05
   contrast_jitter: 0.1
 max_time_s: null
 reward_time: 0.15
+observation: null
+action_mode: null
+modes_table: null
 seed: 0
 total_timesteps: 1638400
 num_envs: 256

@@ -1,7 +1,10 @@
 robot: favbot
+robot_pool: []
 camera: default
 action_mode: frequency
 duration_s: 1.0
+modes_table: set1
+observation: pixels
 substep_s: 5.0
 kick_slots: 12
 vision_s: 3.59
@@ -25,5 +28,8 @@ scenario:
   - 15.0
   - 35.0
   robot_randomization: 1.0
+  f0_scale_range:
+  - 1.0
+  - 1.0
   brightness_jitter: 0.05
   contrast_jitter: 0.1
