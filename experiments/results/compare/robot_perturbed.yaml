@@ -153,11 +153,14 @@ speed_scale_cm_s: 16.20094
 tilt_drift_cm_s_per_deg: 0.3
 substrate: glass
 noise:
+  length_rel_sigma: 0.0
+  diameter_rel_sigma: 0.0
+  bristle_tilt_sigma_deg: 0.0
+  com_sigma_mm: 0.02
   f0_global_sigma: 0.001
   f0_mode_sigma: 0.001
   q_log_sigma: 0.03
   gain_log_sigma: 0.03
-  com_sigma_mm: 0.02
   mu_log_sigma: 0.03
   tilt_sigma_deg: 0.3
   f0_jitter_sigma: 0.001
@@ -167,4 +170,13 @@ noise:
   heading_diffusion: 0.0001
   kick_rate_per_cm: 0.01
   kick_sigma_rad: 0.08
-  bounce_kick_rate: 10.0
+  bounce_kick_rate: 1.0
+  bounce_kick_sigma_rad: 0.25
+electrical:
+  battery_v: 3.7
+  battery_mah: 40.0
+  mcu_w: 0.66
+  driver_w: 0.007
+  boost_w: 0.14
+  camera_w: 0.375
+  piezo_nf: 13.9
