@@ -48,11 +48,17 @@ def curve(run: Path) -> list[dict]:
     return [{k: v for k, v in r.items() if not k.startswith("perf/")} for r in rows]
 
 
-def saved_curve(run: Path) -> list[dict]:
-    """The curve committed with the newest intact checkpoint (what a resume continues from)."""
+def saved_curve(run: Path) -> list[dict] | None:
+    """The curve committed with the newest intact checkpoint (what a resume continues from);
+    None when there is none (no checkpoint yet, or a kill tore the first one)."""
     sys.path.insert(0, str(ROOT))
     from favbot_rl.agents import checkpoint
-    _, info, _ = checkpoint.find_intact(run / "checkpoints")
+    if not (run / "checkpoints").is_dir():
+        return None
+    try:
+        _, info, _ = checkpoint.find_intact(run / "checkpoints")
+    except checkpoint.CheckpointError:
+        return None
     return [{k: v for k, v in r.items() if not k.startswith("perf/")} for r in info["meta"]["rows"]]
 
 
@@ -117,7 +123,7 @@ def main(argv=None) -> int:
     run = work / "killed"
     kills, ok, pending = 0, 0, []   # pending: kills of the current run, judged when it finishes
     while kills < args.kills or pending:
-        fresh = not list((run / "checkpoints").glob("ckpt_*.npz")) if run.exists() else True
+        fresh = saved_curve(run) is None     # nothing intact to resume: start again
         if fresh and run.exists():
             shutil.rmtree(run)
         cmd = (_cmd("--config", str(cfg), "--timesteps", steps, "--out", str(run)) if fresh
@@ -125,8 +131,7 @@ def main(argv=None) -> int:
         delay = rng.uniform(0.0, train_s)
         if kills < args.kills and _run_and_kill(cmd, delay, log):
             kills += 1
-            have = saved_curve(run) if (run / "checkpoints").exists() and list(
-                (run / "checkpoints").glob("ckpt_*.npz")) else []
+            have = saved_curve(run) or []
             prefix = have == ref[:len(have)]
             pending.append(prefix)
             print(f"kill {kills:2d}: at +{delay:.2f} s after compile, newest intact checkpoint: update "
