@@ -45,12 +45,13 @@ def main(argv=None) -> dict:
     for name in shipped_policies():
         ctrl, pol = policy_controller(name)
         entries.append((name, ctrl, "set1", pol.env_cfg))
-    rows, t0 = [], time.perf_counter()
+    rows, t0, model = [], time.perf_counter(), None
     for label, ctrl, tab, env_cfg in entries:
         res = {}
         for step in (env_cfg.substep_s, args.fine):
             m = evaluate(ctrl, tab, args.episodes, args.seed, scenario, env_cfg.replace(substep_s=step))
             res[step] = {"success_rate": m["success_rate"], "mission_time_s": m["mission_time_s"]}
+            model = m["model"]
         coarse, fine = res[env_cfg.substep_s], res[args.fine]
         row = {"controller": label, "coarse_substep_s": env_cfg.substep_s, "fine_substep_s": args.fine,
                "coarse": coarse, "fine": fine,
@@ -60,13 +61,13 @@ def main(argv=None) -> dict:
         print(f"{label:<26} success {format_ci(coarse['success_rate'], 3)} vs {format_ci(fine['success_rate'], 3)}; "
               f"time {format_ci(coarse['mission_time_s'], 1)} vs {format_ci(fine['mission_time_s'], 1)} s", flush=True)
     out = Path(args.out)
-    summary = {"episodes": args.episodes, "seed": args.seed, "scenario": args.scenario, "rows": rows,
+    summary = {"episodes": args.episodes, "seed": args.seed, "scenario": args.scenario, "model": model, "rows": rows,
                "all_agree": all(r["success_overlap"] and r["time_overlap"] for r in rows),
                "seconds": time.perf_counter() - t0}
     atomic_write_json(out / "summary.json", summary)
     lines = [f"# Closed loop at substep_s {EnvConfig().substep_s:g} s vs {args.fine:g} s ({args.episodes} "
              f"episodes, seed {args.seed}, scenario {args.scenario})", "",
-             f"Regenerate: `python experiments/substep_convergence.py --episodes {args.episodes} --seed {args.seed}`", "",
+             f"Regenerate: `python experiments/substep_convergence.py --episodes {args.episodes} --seed {args.seed} --fine {args.fine}`, model `{model}`", "",
              "| controller | success, coarse | success, fine | mission time (s), coarse | fine | CIs overlap |",
              "|---|---|---|---|---|---|"]
     for r in rows:
