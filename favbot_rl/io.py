@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import tempfile
@@ -123,3 +124,12 @@ def check_out_file(path: str | Path, flag: str = "--out") -> Path:
     except OSError as exc:
         raise OutDirError(f"{flag} {path}: its folder is not writable ({exc.strerror or exc})") from None
     return path
+
+
+def sha256_file(path: str | Path) -> str:
+    """Hex sha256 of a file's bytes, read in 1 MiB blocks (checkpoint and run manifests)."""
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()

@@ -20,7 +20,6 @@ any difference in paths, shapes or dtypes.
 
 from __future__ import annotations
 
-import hashlib
 import json
 from pathlib import Path
 from typing import Any
@@ -28,7 +27,7 @@ from typing import Any
 import jax
 import numpy as np
 
-from favbot_rl.io import atomic_write, atomic_write_json
+from favbot_rl.io import atomic_write, atomic_write_json, sha256_file
 
 
 class CheckpointError(ValueError):
@@ -42,14 +41,6 @@ def _is_key(x) -> bool:
 def _flatten(tree) -> tuple[list[str], list[Any]]:
     leaves = jax.tree_util.tree_flatten_with_path(tree)[0]
     return [jax.tree_util.keystr(p) for p, _ in leaves], [x for _, x in leaves]
-
-
-def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
 
 
 def save(directory: str | Path, tree, meta: dict, *, step: int | None = None, keep: int = 2) -> Path:
@@ -70,7 +61,7 @@ def save(directory: str | Path, tree, meta: dict, *, step: int | None = None, ke
             np.savez(fh, **arrays)
 
     npz = atomic_write(directory / f"{name}.npz", write_npz)
-    atomic_write_json(directory / f"{name}.json", {"leaves": records, "sha256": _sha256(npz), "meta": meta})
+    atomic_write_json(directory / f"{name}.json", {"leaves": records, "sha256": sha256_file(npz), "meta": meta})
     atomic_write_json(directory / "latest.json", {"name": name})
     kept = sorted(directory.glob("ckpt_*.json"))
     for old in kept[:-keep] if keep > 0 else []:
@@ -103,7 +94,7 @@ def check(npz: str | Path) -> dict:
                                   f"of this package, or cut short)")
     if not npz.exists():
         raise CheckpointError(f"{npz}: missing (its .json is there)")
-    if _sha256(npz) != info["sha256"]:
+    if sha256_file(npz) != info["sha256"]:
         raise CheckpointError(f"{npz}: corrupt (sha256 differs from its .json)")
     return info
 

@@ -39,6 +39,7 @@ from favbot_rl.agents.config import env_config_for
 from favbot_rl.config import ConfigError, load, save
 from favbot_rl.envs.config import EnvConfig, ScenarioConfig
 from favbot_rl.envs.registration import ENV_CONFIGS
+from favbot_rl.io import atomic_write, atomic_write_json, sha256_file
 
 SB3_ALGOS = ("ppo-sb3", "dqn-sb3")
 #: env ids each algorithm trains on (DQN needs a single Discrete action: the flat variant)
@@ -210,15 +211,6 @@ def algo_class(algo: str):
     return PPO if algo == "ppo-sb3" else DQN
 
 
-def _sha256(path: Path) -> str:
-    import hashlib
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
 def _optim_split(sd: dict) -> tuple[dict, dict]:
     """A torch optimiser ``state_dict`` -> (tensors by flat name, JSON-safe rest)."""
     tensors, scalars = {}, {}
@@ -251,7 +243,6 @@ def save_model(model, out: Path, cfg: SB3Config) -> Path:
     import numpy as np
     from safetensors.torch import save_file
 
-    from favbot_rl.io import atomic_write, atomic_write_json
 
     d = Path(out) / MODEL_DIR
     d.mkdir(parents=True, exist_ok=True)
@@ -277,7 +268,7 @@ def save_model(model, out: Path, cfg: SB3Config) -> Path:
                 np.savez(fh, **arrays)
         files["replay"] = atomic_write(d / f"replay_{step:010d}.npz", write_npz)
     manifest = {"format": "favbot_rl.sb3/1", "algo": cfg.algo, "step": step,
-                "files": {role: {"name": p.name, "sha256": _sha256(p)} for role, p in files.items()}}
+                "files": {role: {"name": p.name, "sha256": sha256_file(p)} for role, p in files.items()}}
     path = atomic_write_json(d / MANIFEST, manifest)
     keep = {p.name for p in files.values()} | {MANIFEST}
     for old in d.iterdir():
@@ -316,7 +307,7 @@ def verify_run(run_dir: str | Path) -> dict:
         p = d / str(name)
         if Path(str(name)).name != name or not p.is_file():
             raise UnsafeRunError(f"{mpath}: {role} file {name!r} is missing or not a plain name in {d}")
-        if _sha256(p) != digest:
+        if sha256_file(p) != digest:
             raise UnsafeRunError(f"{p}: sha256 differs from {mpath} (modified or corrupt); refusing to load it")
         out["files"][role] = p
     return out

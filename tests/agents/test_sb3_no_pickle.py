@@ -10,6 +10,7 @@ import zipfile
 import pytest
 
 from favbot_rl.agents import sb3_train
+from favbot_rl.io import sha256_file
 from favbot_rl.agents.sb3_train import UnsafeRunError, load_sb3_config
 from favbot_rl.cli import main
 from favbot_rl.config import save
@@ -58,7 +59,7 @@ def test_manifest_checks(tmp_path):
     (d / "model_1.safetensors").write_bytes(b"x")
     (d / "optim_1.safetensors").write_bytes(b"y")
     (d / "state_1.json").write_text("{}")
-    ok = {role: {"name": n, "sha256": sb3_train._sha256(d / n)} for role, n in
+    ok = {role: {"name": n, "sha256": sha256_file(d / n)} for role, n in
           [("model", "model_1.safetensors"), ("optim", "optim_1.safetensors"), ("state", "state_1.json")]}
     (d / "manifest.json").write_text(json.dumps({"algo": "ppo-sb3", "step": 1, "files": ok}))
     assert sb3_train.verify_run(tmp_path / "r")["step"] == 1
@@ -83,7 +84,7 @@ def test_tampered_run_is_refused_before_anything_is_written(tmp_path, capsys):
     files = {}
     for role, name in (("model", "model_1.safetensors"), ("optim", "optim_1.safetensors"), ("state", "state_1.json")):
         (d / name).write_bytes(b"original")
-        files[role] = {"name": name, "sha256": sb3_train._sha256(d / name)}
+        files[role] = {"name": name, "sha256": sha256_file(d / name)}
     (d / "manifest.json").write_text(json.dumps({"algo": "ppo-sb3", "step": 1, "files": files}))
     (d / "model_1.safetensors").write_bytes(b"swapped")
     before = (run / "config.yaml").read_text()
