@@ -20,6 +20,7 @@ class PPOConfig:
     observation: Observation | None = None  # replaces the env config's observation (pixels | class | bearing)
     action_mode: ActionMode | None = None   # replaces the env config's action mode (e.g. modes)
     modes_table: str | None = None       # replaces the env config's modes_table (action_mode modes)
+    robot_pool: tuple[str, ...] | None = None  # replaces the env config's robot_pool ("NAME", "NAME:SUBSTRATE", "ensemble")
     seed: int = 0                        # the run's PRNG seed (same seed -> same run)
     total_timesteps: int = 1_000_000     # env steps over the whole run (all envs together)
     num_envs: int = 256                  # parallel envs of the batched env
@@ -38,6 +39,8 @@ class PPOConfig:
     normalize_advantages: bool = True    # per minibatch
     channels: tuple[int, int] = (8, 16)  # conv features (4x4 stride 2, then 3x3 stride 2)
     hidden: int = 64                     # dense features of the torso
+    recurrent: bool = False              # a GRU between torso and heads (networks.RecurrentActorCritic), truncated BPTT over each rollout
+    gru_size: int = 64                   # recurrent: the GRU's state size (floats carried from cycle to cycle)
     updates_per_chunk: int = 10          # PPO updates per jitted chunk (one host sync, log, checkpoint)
     checkpoint_every: int = 1            # chunks between checkpoints (0: only at the end)
     keep_checkpoints: int = 2            # most recent checkpoints kept on disk
@@ -50,7 +53,7 @@ class PPOConfig:
             if value is not None and value not in get_args(tp):
                 raise ConfigError(f"ppo.{name} {value!r} is not one of {list(get_args(tp))}")
         positive_ints = ("total_timesteps", "num_envs", "num_steps", "epochs", "minibatches",
-                         "hidden", "updates_per_chunk", "keep_checkpoints")
+                         "hidden", "gru_size", "updates_per_chunk", "keep_checkpoints")
         for name in positive_ints:
             if not getattr(self, name) >= 1:
                 raise ConfigError(f"ppo.{name} must be >= 1, got {getattr(self, name)!r}")
@@ -74,6 +77,11 @@ class PPOConfig:
         if self.batch_size % self.minibatches:
             raise ConfigError(f"ppo.minibatches={self.minibatches} must divide num_envs * num_steps "
                               f"= {self.batch_size}")
+        if not isinstance(self.recurrent, bool):
+            raise ConfigError(f"ppo.recurrent must be true or false, got {self.recurrent!r}")
+        if self.recurrent and self.num_envs % self.minibatches:
+            raise ConfigError(f"ppo.minibatches={self.minibatches} must divide num_envs={self.num_envs} "
+                              f"when recurrent (minibatches are whole rollouts of some envs, for the GRU)")
         if self.num_updates < 1:
             raise ConfigError(f"ppo.total_timesteps={self.total_timesteps} is less than one update "
                               f"(num_envs * num_steps = {self.batch_size})")
@@ -105,7 +113,7 @@ def load_ppo_config(name_or_path: str = "ppo_jax", **overrides) -> PPOConfig:
 def env_config_for(env_id: str, **overrides) -> EnvConfig:
     """The env config of a registered ``env_id`` with the non-None ``overrides`` applied
     (the training configs' ``scenario``, ``max_time_s``, ``reward_time``, ``observation``,
-    ``action_mode``, ``modes_table``)."""
+    ``action_mode``, ``modes_table``, ``robot_pool``)."""
     env_cfg = load_env_config(ENV_CONFIGS[env_id])
     given = {k: v for k, v in overrides.items() if v is not None}
     return env_cfg.replace(**given) if given else env_cfg
@@ -115,4 +123,5 @@ def resolve_env_config(cfg: PPOConfig) -> EnvConfig:
     """The env config the run trains on: the env id's, with the config's overrides."""
     return env_config_for(cfg.env_id, scenario=cfg.scenario, max_time_s=cfg.max_time_s,
                           reward_time=cfg.reward_time, observation=cfg.observation,
-                          action_mode=cfg.action_mode, modes_table=cfg.modes_table)
+                          action_mode=cfg.action_mode, modes_table=cfg.modes_table,
+                          robot_pool=cfg.robot_pool)

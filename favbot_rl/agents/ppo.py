@@ -8,8 +8,15 @@ sync per chunk, logs, checkpoints, resume. Losses and GAE are pure functions in
 ``favbot_rl.agents.losses``.
 
 Everything the run carries is one ``RunnerState`` (params, optimiser state, the batched env
-state, the PRNG key, the update count): a checkpoint saves all of it, so a resumed run is
-bit-identical to one that was never stopped.
+state, the PRNG key, the update count, and with ``cfg.recurrent`` the GRU state of every env):
+a checkpoint saves all of it, so a resumed run is bit-identical to one that was never stopped.
+
+With ``cfg.recurrent`` the network is ``networks.RecurrentActorCritic``: its GRU state is
+carried from step to step in the rollout and zeroed after every done step (the auto-reset
+env's next frame is a new episode's first). The update is truncated BPTT over the rollout:
+the state at the rollout's start is kept, and the loss re-runs the GRU over each env's whole
+rollout from it, zeroing at the same episode starts; minibatches are subsets of the envs
+(whole sequences), never cuts in time.
 
 >>> from favbot_rl.agents.config import load_ppo_config, resolve_env_config
 >>> cfg = load_ppo_config("easy", total_timesteps=2048, num_envs=16, num_steps=8, minibatches=2)
@@ -48,6 +55,8 @@ class RunnerState(NamedTuple):
     env_state: State       # batched AutoReset env state, leading axis num_envs
     key: jax.Array         # PRNG key of the run
     update: jnp.ndarray    # () int32 PPO updates done so far
+    hidden: Any = None     # recurrent: (num_envs, gru_size) GRU state the next step starts from
+                           # (zeros at an episode's start); None (no leaves) when memoryless
 
 
 class Transition(NamedTuple):
@@ -60,11 +69,15 @@ class Transition(NamedTuple):
     done: jnp.ndarray        # (N,) the episode ended at this step (terminated or truncated)
     truncated: jnp.ndarray   # (N,) ended by the mission-time limit or the battery
     episode: dict            # (N,) stats of the episode that ended here (read where done)
+    hidden: Any = None       # recurrent: (N, gru_size) GRU state the step started from (zeros at an
+                             # episode's first step); None when memoryless
 
 
 class Trainer(NamedTuple):
     """The jittable pieces of a run (``make_trainer``)."""
     init: Callable           # key -> RunnerState
+    rollout: Callable        # RunnerState -> (env_state, hidden, Transition (num_steps, num_envs)):
+                             # the rollout of one update, under the runner's params and key
     update: Callable         # RunnerState -> (RunnerState, metrics): one PPO update
     run_chunk: Callable      # (RunnerState, limit) -> (RunnerState, metrics (updates_per_chunk,));
                              # jitted; updates once the count reaches `limit` are skipped (NaN rows)
@@ -97,6 +110,24 @@ def make_optimiser(cfg: PPOConfig) -> optax.GradientTransformation:
     return optax.chain(optax.clip_by_global_norm(cfg.max_grad_norm), optax.adam(lr, eps=1e-5))
 
 
+def policy_step(network, params, obs, hidden):
+    """``(logits, value, hidden')`` of one step on a batch ``obs (N, ...)``: the memoryless
+    ``ActorCritic`` (``hidden`` None, returned as is) or the ``RecurrentActorCritic`` from
+    ``hidden (N, H)`` (already zero where an episode starts)."""
+    if hidden is None:
+        logits, value = network.apply(params, obs)
+        return logits, value, None
+    reset = jnp.zeros((1, obs.shape[0]), bool)
+    logits, value, hidden = network.apply(params, obs[None], hidden, reset)
+    return tuple(lg[0] for lg in logits), value[0], hidden
+
+
+def episode_starts(done: jnp.ndarray) -> jnp.ndarray:
+    """``(T, N)`` bool: step t begins a new episode (the step before it was done); step 0 is
+    False (the rollout's saved GRU state is already zero there if it starts an episode)."""
+    return jnp.concatenate([jnp.zeros_like(done[:1]), done[:-1]], axis=0) > 0
+
+
 def make_trainer(cfg: PPOConfig, env_cfg: EnvConfig, generator=None) -> Trainer:
     """The run's pieces for ``cfg`` on ``FavbotEnv(env_cfg, generator)``."""
     base = FavbotEnv(env_cfg, generator)
@@ -104,46 +135,70 @@ def make_trainer(cfg: PPOConfig, env_cfg: EnvConfig, generator=None) -> Trainer:
     env = AutoReset(base, cfg.num_envs)
     network = make_network(cfg, env_cfg)
     tx = make_optimiser(cfg)
+    recurrent = cfg.recurrent
 
     def init(key: jax.Array) -> RunnerState:
-        # INIT NETWORK, OPTIMISER AND ENV
+        # INIT NETWORK, OPTIMISER AND ENV (and the GRU states: zeros, every env starts an episode)
         k_params, k_env, k_run = jax.random.split(key, 3)
         env_state = env.reset(k_env)
-        params = network.init(k_params, env_state.obs[:1])
+        if recurrent:
+            hidden = jnp.zeros((cfg.num_envs, cfg.gru_size), jnp.float32)
+            params = network.init(k_params, env_state.obs[None, :1], hidden[:1], jnp.zeros((1, 1), bool))
+        else:
+            hidden, params = None, network.init(k_params, env_state.obs[:1])
         return RunnerState(params=params, opt_state=tx.init(params), env_state=env_state,
-                           key=k_run, update=jnp.int32(0))
+                           key=k_run, update=jnp.int32(0), hidden=hidden)
 
-    def update(runner: RunnerState, _=None):
-        # COLLECT TRAJECTORIES
+    def rollout(runner: RunnerState, k_roll=None):
+        # COLLECT TRAJECTORIES (the GRU state zeroed after each done step)
+        if k_roll is None:
+            k_roll = jax.random.split(runner.key, 3)[1]   # the update's own rollout key
+
         def env_step(carry, _):
-            env_state, key = carry
+            env_state, hidden, key = carry
             key, k_act = jax.random.split(key)
-            logits, value = network.apply(runner.params, env_state.obs)
+            h_in = hidden
+            logits, value, hidden = policy_step(network, runner.params, env_state.obs, hidden)
             action = losses.multi_sample(k_act, logits)
             log_prob = losses.multi_log_prob(logits, action)
             nxt = env.step(env_state, _env_action(action, nvec))
+            if recurrent:
+                hidden = jnp.where((nxt.done > 0)[:, None], 0.0, hidden)
             tr = Transition(obs=env_state.obs, action=action, log_prob=log_prob, value=value,
                             reward=nxt.reward, done=nxt.done, truncated=nxt.info["truncation"],
-                            episode=_episode_stats(nxt))
-            return (nxt, key), tr
+                            episode=_episode_stats(nxt), hidden=h_in)
+            return (nxt, hidden, key), tr
 
+        (env_state, hidden, _), traj = jax.lax.scan(env_step, (runner.env_state, runner.hidden, k_roll),
+                                                    None, cfg.num_steps)
+        return env_state, hidden, traj
+
+    def update(runner: RunnerState, _=None):
         key, k_roll, k_perm = jax.random.split(runner.key, 3)
-        (env_state, _), traj = jax.lax.scan(env_step, (runner.env_state, k_roll), None, cfg.num_steps)
+        env_state, hidden, traj = rollout(runner, k_roll)
 
         # CALCULATE ADVANTAGE
-        _, last_value = network.apply(runner.params, env_state.obs)
+        _, last_value, _ = policy_step(network, runner.params, env_state.obs, hidden)
         terminated = traj.done * (1.0 - traj.truncated)
         next_vals = losses.next_values(traj.value, last_value, traj.truncated)
         advantages, targets = losses.gae(traj.reward, traj.value, next_vals, terminated, traj.done,
                                          cfg.gamma, cfg.gae_lambda)
 
-        # UPDATE NETWORK: epochs x minibatches of the flattened rollout
+        # UPDATE NETWORK: epochs x minibatches of the flattened rollout (recurrent: of the envs,
+        # each minibatch whole (T, envs) sequences with their starting GRU states)
         batch = (traj.obs, traj.action, traj.log_prob, traj.value, advantages, targets)
-        batch = jax.tree_util.tree_map(lambda x: x.reshape((cfg.batch_size,) + x.shape[2:]), batch)
+        if recurrent:
+            batch = batch + (episode_starts(traj.done),)
+        else:
+            batch = jax.tree_util.tree_map(lambda x: x.reshape((cfg.batch_size,) + x.shape[2:]), batch)
 
         def loss_fn(params, mb):
-            obs, action, old_log_prob, old_value, adv, tgt = mb
-            logits, value = network.apply(params, obs)
+            if recurrent:
+                (obs, action, old_log_prob, old_value, adv, tgt, starts), h0 = mb
+                logits, value, _ = network.apply(params, obs, h0, starts)
+            else:
+                obs, action, old_log_prob, old_value, adv, tgt = mb
+                logits, value = network.apply(params, obs)
             return losses.ppo_loss(logits, value, action, old_log_prob, old_value, adv, tgt,
                                    clip=cfg.clip, clip_value=cfg.clip_value, vf_coef=cfg.vf_coef,
                                    ent_coef=cfg.ent_coef, normalize_advantages=cfg.normalize_advantages)
@@ -156,6 +211,14 @@ def make_trainer(cfg: PPOConfig, env_cfg: EnvConfig, generator=None) -> Trainer:
             return (optax.apply_updates(params, updates), opt_state), stats
 
         def epoch(carry, k):
+            if recurrent:   # a permutation of the envs; time stays whole
+                perm = jax.random.permutation(k, cfg.num_envs)
+                per = cfg.num_envs // cfg.minibatches
+                seqs = jax.tree_util.tree_map(
+                    lambda x: jnp.swapaxes(x[:, perm].reshape((cfg.num_steps, cfg.minibatches, per)
+                                                              + x.shape[2:]), 0, 1), batch)
+                h0 = runner.hidden[perm].reshape(cfg.minibatches, per, cfg.gru_size)
+                return jax.lax.scan(minibatch_step, carry, (seqs, h0))
             perm = jax.random.permutation(k, cfg.batch_size)
             mbs = jax.tree_util.tree_map(
                 lambda x: x[perm].reshape((cfg.minibatches, cfg.minibatch_size) + x.shape[1:]), batch)
@@ -175,7 +238,7 @@ def make_trainer(cfg: PPOConfig, env_cfg: EnvConfig, generator=None) -> Trainer:
         metrics["rollout/advantage"] = advantages.mean()
         metrics["rollout/action0"] = traj.action[..., 0].astype(jnp.float32).mean()
         new = RunnerState(params=params, opt_state=opt_state, env_state=env_state, key=key,
-                          update=runner.update + 1)
+                          update=runner.update + 1, hidden=hidden)
         return new, metrics
 
     def run_chunk(runner: RunnerState, limit):
@@ -190,7 +253,7 @@ def make_trainer(cfg: PPOConfig, env_cfg: EnvConfig, generator=None) -> Trainer:
         # THE WHOLE RUN
         return jax.lax.scan(update, init(key), None, cfg.num_updates)
 
-    return Trainer(init=jax.jit(init), update=update, run_chunk=jax.jit(run_chunk), train=train,
+    return Trainer(init=jax.jit(init), rollout=rollout, update=update, run_chunk=jax.jit(run_chunk), train=train,
                    network=network, env=env)
 
 
