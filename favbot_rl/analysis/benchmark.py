@@ -192,7 +192,7 @@ def run_unit(unit: dict) -> list[dict]:
         if first is None:
             first = (ctrl, pol)
         elif _same_network(first[1], pol):   # reuse the first policy's compiled rollout
-            ctrl = ctrl._replace(act=first[0].act)
+            ctrl = ctrl._replace(act=first[0].act, init_memory=first[0].init_memory)
         for ts in test_sets:
             env = test_set_env(ts, derived, interface=pol.env_cfg)
             m = evaluate(ctrl, "set1", episodes, seed, env.scenario, env, max_cycles=shortest_cap(env))

@@ -84,6 +84,7 @@ class LoopState(NamedTuple):
     success: Any    # (N,) bool: reached the star
     cycles: Any     # (N,) int32 cycles run
     bufs: dict      # the ``Rollout`` records being filled
+    memory: Any = None  # a controller with memory: its state for each episode (``Controller.init_memory``)
 
 
 def default_max_cycles(env_cfg: EnvConfig, table: ActuationTable) -> int:
@@ -123,8 +124,11 @@ def make_rollout(env: FavbotEnv, controller: Controller, episodes: int, max_cycl
         if record_frames:
             bufs["frames"] = jnp.zeros((n, t_max + 1, env.cam_static.rows, env.cam_static.cols),
                                        jnp.uint8).at[:, 0].set(frames_of(state))
+        # a controller with memory starts every episode from init_memory and carries it
+        # through the episode's cycles (one episode per slot: no reset inside the loop)
+        memory0 = None if controller.init_memory is None else controller.init_memory(n)
         carry0 = LoopState(jnp.int32(0), state, jnp.ones((n,), bool), jnp.zeros((n,), bool),
-                           jnp.zeros((n,), jnp.int32), bufs)
+                           jnp.zeros((n,), jnp.int32), bufs, memory0)
 
         def cond(carry: LoopState):
             return (carry.t < t_max) & jnp.any(carry.active)
@@ -133,7 +137,13 @@ def make_rollout(env: FavbotEnv, controller: Controller, episodes: int, max_cycl
             t, active = carry.t, carry.active
             k_t = jax.random.fold_in(k_pol, t)
             cls = classify(env, carry.state, params, k_t)
-            act = actions[cls] if controller.act is None else controller.act(env, carry.state, params, k_t)
+            memory = carry.memory
+            if controller.act is None:
+                act = actions[cls]
+            elif controller.init_memory is None:
+                act = controller.act(env, carry.state, params, k_t)
+            else:
+                act, memory = controller.act(env, carry.state, params, k_t, memory)
             new = step(carry.state, act)
             state = select_envs(active, new, carry.state)
             pose, tgt, time, dist = snapshot(state)
@@ -149,7 +159,7 @@ def make_rollout(env: FavbotEnv, controller: Controller, episodes: int, max_cycl
                 bufs["frames"] = bufs["frames"].at[:, t + 1].set(frames_of(state))
             return LoopState(t=t + 1, state=state, active=active & (new.done == 0),
                              success=carry.success | (active & (new.metrics["success"] > 0)),
-                             cycles=carry.cycles + active.astype(jnp.int32), bufs=bufs)
+                             cycles=carry.cycles + active.astype(jnp.int32), bufs=bufs, memory=memory)
 
         end = jax.lax.while_loop(cond, body, carry0)
         sim = end.state.pipeline_state
@@ -166,7 +176,7 @@ def _cached_rollout(env: FavbotEnv, generator, controller, episodes, max_cycles,
     weights and every env number (``EnvParams``) are traced arguments, so Set 1 and Set 2, or
     cells of a vision-latency ablation, share a compile."""
     key = (env.static, id(generator) if generator is not None else None, controller.classify,
-           controller.act, episodes, max_cycles, record_frames)
+           controller.act, controller.init_memory, episodes, max_cycles, record_frames)
     if key not in _ROLLOUTS:
         _ROLLOUTS[key] = (generator, make_rollout(env, controller, episodes, max_cycles, record_frames))
     return _ROLLOUTS[key][1]

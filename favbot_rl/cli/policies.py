@@ -1,5 +1,6 @@
 """``favbot-rl policies``: the learned policies shipped in ``favbot_rl/data/policies/``, one
-per line, name first (then its env id, action head and a one-line description)."""
+per line, name first (then its env id and a one-line description; a recurrent policy's
+description starts with ``[recurrent, GRU <size>]``, from its ``info.json``)."""
 
 from __future__ import annotations
 
@@ -23,5 +24,8 @@ def run(args) -> int:
         cfg = yaml.safe_load((POLICY_ROOT / name / "config.yaml").read_text()) or {}
         info_path = POLICY_ROOT / name / "info.json"
         info = json.loads(info_path.read_text()) if info_path.exists() else {}
-        print(f"{name}\t{cfg.get('env_id', '?')}\t{info.get('description', '')}")
+        desc = info.get("description", "")
+        if info.get("recurrent"):
+            desc = f"[recurrent, GRU {info.get('gru_size', '?')}] {desc}"
+        print(f"{name}\t{cfg.get('env_id', '?')}\t{desc}")
     return 0

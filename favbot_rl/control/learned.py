@@ -17,6 +17,11 @@ that ``favbot_rl.analysis.evaluate`` drives: a frequency+duration head gives ``(
 frequency-only head gives ``k`` with ``j`` from the policy's env config ``duration_s`` (its
 fixed actuation time); a flat head (``Discrete(5000)``) gives ``divmod(a, 50)``; a modes
 head (``Discrete(4)``) gives the (frequency, duration) of that mode in its ``modes_table``.
+
+A recurrent policy (``PPOConfig.recurrent``: ``agents.networks.RecurrentActorCritic``) keeps
+a GRU state per episode: its controller has ``init_memory`` (zeros at the episode's start)
+and an ``act`` that takes and returns that state, so the closed loop carries it across the
+episode's cycles. Its ``info.json`` says ``"recurrent": true`` and its ``"gru_size"``.
 """
 
 from __future__ import annotations
@@ -62,6 +67,15 @@ def _network(cfg, env_cfg):
     return make_network(cfg, env_cfg)
 
 
+def _params_template(network, cfg, env_cfg):
+    """The abstract params (shapes) of a policy's network."""
+    obs = _obs_template(env_cfg)
+    if getattr(cfg, "recurrent", False):
+        return jax.eval_shape(network.init, jax.random.PRNGKey(0), obs[None],
+                              jnp.zeros((1, cfg.gru_size), jnp.float32), jnp.zeros((1, 1), bool))
+    return jax.eval_shape(network.init, jax.random.PRNGKey(0), obs)
+
+
 def _obs_template(env_cfg) -> jnp.ndarray:
     """A batch of one zero observation of the env config's kind (for param shapes)."""
     if env_cfg.observation == "pixels":
@@ -99,8 +113,7 @@ def load_policy(name_or_path: str | Path) -> LoadedPolicy:
                          f"(config.yaml + checkpoints/); shipped policies: {shipped_policies()}")
     cfg, env_cfg = _load_configs(directory)
     network = _network(cfg, env_cfg)
-    obs = _obs_template(env_cfg)
-    params_t = jax.eval_shape(network.init, jax.random.PRNGKey(0), obs)
+    params_t = _params_template(network, cfg, env_cfg)
     if shipped:
         params, _ = checkpoint.restore(directory / "params", params_t)
         info_path = directory / "info.json"
@@ -123,14 +136,35 @@ def greedy_env_action(network, env_cfg):
     """``act(params, obs (..., *obs_shape)) -> int32 (..., 2)``: the greedy duration-mode
     action ``(k, j)`` of ``network``, whatever its head (a ``modes`` head: the setting of
     that mode in the policy's ``modes_table``)."""
+    decode = _greedy_decoder(env_cfg)
+
+    def act(params, obs):
+        return decode(network.apply(params, obs)[0])
+    return act
+
+
+def greedy_recurrent_env_action(network, env_cfg):
+    """``act(params, obs (N, *obs_shape), hidden (N, H)) -> (int32 (N, 2), hidden')``: one
+    greedy step of a ``RecurrentActorCritic`` (``hidden`` zeros at an episode's start); the
+    action as ``greedy_env_action``'s."""
+    decode = _greedy_decoder(env_cfg)
+
+    def act(params, obs, hidden):
+        reset = jnp.zeros((1, obs.shape[0]), bool)
+        logits, _, hidden = network.apply(params, obs[None], hidden, reset)
+        return decode(tuple(lg[0] for lg in logits)), hidden
+    return act
+
+
+def _greedy_decoder(env_cfg):
+    """``decode(logits per head) -> int32 (..., 2)``: the greedy duration-mode action."""
     mode = env_cfg.action_mode
     if mode == "modes":
         settings = jnp.asarray(mode_actions(env_cfg.modes_table))        # (4, 2), Mode order
     elif mode == "frequency":   # the fixed duration as its duration index (validated)
         j_fixed = int(encode_setting(1, env_cfg.duration_s)[1])
 
-    def act(params, obs):
-        logits, _ = network.apply(params, obs)
+    def decode(logits):
         a = [jnp.argmax(lg, axis=-1).astype(jnp.int32) for lg in logits]
         if mode == "modes":
             return settings[a[0]]
@@ -141,19 +175,32 @@ def greedy_env_action(network, env_cfg):
         else:
             k, j = a[0], jnp.full_like(a[0], j_fixed)
         return jnp.stack([k, j], axis=-1)
-    return act
+    return decode
 
 
 def policy_controller(name_or_path: str | Path):
-    """(``Controller`` with an ``act``, ``LoadedPolicy``) for ``favbot_rl.analysis.evaluate``."""
+    """(``Controller`` with an ``act``, ``LoadedPolicy``) for ``favbot_rl.analysis.evaluate``;
+    a recurrent policy's controller has ``init_memory`` (its GRU state, zeros per episode)."""
     pol = load_policy(name_or_path)
-    act = greedy_env_action(_network(pol.cfg, pol.env_cfg), pol.env_cfg)
+    network = _network(pol.cfg, pol.env_cfg)
+    init_memory = None
+    if getattr(pol.cfg, "recurrent", False):
+        step = greedy_recurrent_env_action(network, pol.env_cfg)
+        size = pol.cfg.gru_size
 
-    def controller_act(env, state, params, key):
-        return act(params, state.obs)
+        def controller_act(env, state, params, key, memory):
+            return step(params, state.obs, memory)
+
+        def init_memory(n):
+            return jnp.zeros((n, size), jnp.float32)
+    else:
+        act = greedy_env_action(network, pol.env_cfg)
+
+        def controller_act(env, state, params, key):
+            return act(params, state.obs)
     # classify: the true class, recorded only (search cycles = cycles with the star out of view)
     ctrl = Controller(name=f"policy:{pol.name}", classify=oracle_classify, params=pol.params,
-                      act=controller_act)
+                      act=controller_act, init_memory=init_memory)
     return ctrl, pol
 
 
@@ -182,5 +229,8 @@ def export_policy(run_dir: str | Path, out: str | Path, info: dict | None = None
         if (run_dir / "metrics.json").exists() else []
     curve = [{k: r[k] for k in keys if k in r} for r in rows if r["update"] <= upto]
     atomic_write_json(out / "learning_curve.json", {"rows": curve})
-    atomic_write_json(out / "info.json", info or {})
+    info = dict(info or {})
+    if getattr(pol.cfg, "recurrent", False):   # say what a loader / the C export must carry
+        info.update(recurrent=True, gru_size=int(pol.cfg.gru_size))
+    atomic_write_json(out / "info.json", info)
     return out

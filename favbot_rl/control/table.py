@@ -50,11 +50,17 @@ class Controller(NamedTuple):
     A learned policy (``favbot_rl.control.learned``) also has ``act(env, state, params, key) ->
     int32 (..., 2)``, the duration-mode env action it drives directly (no table); its
     ``classify`` then only records a class per cycle (the true class).
+
+    A policy with memory (a recurrent one) also has ``init_memory(n) -> memory``, the state
+    of ``n`` episodes at their start; its ``act`` is then ``act(env, state, params, key,
+    memory) -> (action, memory)``, and whoever runs it carries ``memory`` from cycle to
+    cycle of an episode (``favbot_rl.analysis.evaluate.make_rollout``).
     """
     name: str
     classify: Classifier
     params: Any = None
     act: Callable | None = None
+    init_memory: Callable | None = None
 
 
 # ---------------------------------------------------------------- CLASSIFIERS
@@ -99,7 +105,11 @@ def modes_of_classes(classes: jnp.ndarray) -> jnp.ndarray:
 
 
 def make_policy(controller: Controller, env, table: ActuationTable | str) -> Callable:
-    """A pure ``policy(state, key) -> int32 action (..., 2)`` (closes over the table)."""
+    """A pure ``policy(state, key) -> int32 action (..., 2)`` (closes over the table).
+    A controller with memory has no such stateless form: ``ValueError``."""
+    if controller.init_memory is not None:
+        raise ValueError(f"controller {controller.name!r} has memory (a recurrent policy): it has no "
+                         "stateless policy(state, key); run it through analysis.evaluate.make_rollout")
     if controller.act is not None:
         def policy(state, key):
             return controller.act(env, state, controller.params, key)
