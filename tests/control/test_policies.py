@@ -99,3 +99,26 @@ def test_static_training_configs_train_on_the_comparisons_scenario(name):
         assert env_cfg.reward_time == cfg.reward_time
     with pytest.raises(ConfigError, match="reward_time"):
         load_ppo_config(name, reward_time=-1.0)
+
+
+@pytest.mark.parametrize("name, recurrent, env_id", [
+    ("adaptive_duration", True, "favbot/FAVbotDuration-v0"),
+    ("adaptive_freq", True, "favbot/FAVbot-v0"),
+    ("randomised_duration", False, "favbot/FAVbotDuration-v0")])
+def test_adaptive_training_configs_randomise_the_robot(name, recurrent, env_id):
+    """Issue 14's configs: the static scenario, resonances x U(0.85, 1.15), glass or Teflon,
+    the robot's tolerances; with or without memory, everything else the same."""
+    from favbot_rl.agents.config import load_ppo_config, resolve_env_config
+    from favbot_rl.analysis.evaluate import load_scenario
+    from favbot_rl.envs.core import FavbotEnv
+
+    cfg = load_ppo_config(name)
+    env_cfg = resolve_env_config(cfg)
+    assert cfg.recurrent is recurrent and cfg.env_id == env_id
+    static = load_scenario("static")
+    assert env_cfg.scenario == static.__class__(**{**static.__dict__, "f0_scale_range": (0.85, 1.15)})
+    assert env_cfg.scenario.robot_randomization == 1.0
+    substrates = sorted(r.substrate for r in FavbotEnv(env_cfg).robot_cfgs)
+    assert substrates == ["glass", "teflon"]
+    base = load_ppo_config("adaptive_duration")
+    assert cfg.replace(recurrent=True, env_id=base.env_id) == base   # the baseline differs only there
