@@ -21,12 +21,22 @@ quantisation error (``bias_correction``), on frames rendered by the policy's own
 episodes' start views. Measured greedy agreement of the int8 path with the float network
 for the six shipped policies (ppo-freq, ppo-freq-duration, their -seed1/-seed2 variants):
 >= 99.44 % per head on 4096 rendered frames, >= 99.76 % on 2048 closed-loop frames.
+
+A recurrent policy (``networks.RecurrentActorCritic``) exports the same torso through the
+generic machinery with the GRU's input projection ``gru_x`` as its last (float32) layer, so
+``<prefix>_predict[_q8](img, xg)`` gives ``xg = W_x x + b_x``; on top, the header holds the
+GRU state ``<prefix>_state[GRU_SIZE]`` (static), ``<prefix>_reset()`` (zeros: call it at an
+episode's start), ``<prefix>_gru(xg)`` (one update, torch's GRU equations as
+``networks.gru_step``, float32 on both paths) and the heads on the state: one call of
+``<prefix>_act[_q8](img, &j)`` is one control cycle (it advances the state).
+``recurrent_logits`` mirrors that in numpy for a sequence of frames.
 """
 
 from __future__ import annotations
 
 import functools
 import hashlib
+import re
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -47,6 +57,10 @@ POLICY_LAYERS = (E.Conv2d("conv1", stride=2), E.ReLU(), E.Conv2d("conv2", stride
 _MODES = ("frequency", "duration", "duration_flat")
 #: estimated Thumb-2 code of the act wrapper (arg-max over the heads, decode)
 _ACT_CODE_BYTES = 96
+#: the recurrent torso: up to the GRU's input projection (float32 on the int8 path too)
+RECURRENT_LAYERS = POLICY_LAYERS[:-1] + (E.Dense("gru_x", precision="f32"),)
+#: estimated Thumb-2 code of the GRU update (two dense calls, the gates, expf / tanhf)
+_GRU_CODE_BYTES = 400
 
 
 class PolicyExport(NamedTuple):
@@ -55,13 +69,19 @@ class PolicyExport(NamedTuple):
     policy: Any               # policies.LoadedPolicy
     action_nvec: tuple        # logits per head
     fixed_duration_index: int  # frequency-only policy: the j it always writes; else -1
+    gru: dict | None = None   # recurrent: float32 "gru_h.weight" (3H, H), "gru_h.bias", "pi.weight"
+                              # (n, H), "pi.bias" (torch layout; ``net`` ends at gru_x); else None
 
 
 def policy_state_dict(params: Any, action_nvec: tuple) -> dict[str, np.ndarray]:
-    """Flax ``ActorCritic`` params -> the torch-layout state dict of ``POLICY_LAYERS``."""
+    """Flax ``ActorCritic`` params -> the torch-layout state dict of ``POLICY_LAYERS``; a
+    ``RecurrentActorCritic``'s also has ``gru_x.*`` (``RECURRENT_LAYERS``'s last layer),
+    ``gru_h.*`` and heads ``pi.*`` on the GRU state."""
     p = {k: {n: np.asarray(v, np.float32) for n, v in d.items()}
          for k, d in dict(params.get("params", params)).items()}
+    recurrent = "gru_x" in p
     need = ["conv1", "conv2", "torso", *(f"pi{i}" for i in range(len(action_nvec)))]
+    need += ["gru_x", "gru_h"] if recurrent else []
     if not set(need) <= set(p):
         raise ValueError(f"policy params lack {sorted(set(need) - set(p))}: not an ActorCritic")
     k1, k2, kt = p["conv1"]["kernel"], p["conv2"]["kernel"], p["torso"]["kernel"]
@@ -74,10 +94,19 @@ def policy_state_dict(params: Any, action_nvec: tuple) -> dict[str, np.ndarray]:
         raise ValueError(f"policy conv kernels {k1.shape}, {k2.shape}, torso {kt.shape} do not "
                          f"fit a {ROWS}x{COLS} ActorCritic (4x4/2 then 3x3/2 convolutions)")
     heads = [p[f"pi{i}"] for i in range(len(action_nvec))]
-    if [h["kernel"].shape for h in heads] != [(hidden, n) for n in action_nvec]:
+    head_in = p["gru_h"]["kernel"].shape[0] if recurrent else hidden
+    if [h["kernel"].shape for h in heads] != [(head_in, n) for n in action_nvec]:
         raise ValueError(f"policy heads {[h['kernel'].shape for h in heads]} do not match the "
                          f"action space {action_nvec}")
-    return {
+    if recurrent:
+        size = head_in
+        if p["gru_x"]["kernel"].shape != (hidden, 3 * size) or p["gru_h"]["kernel"].shape != (size, 3 * size):
+            raise ValueError(f"policy GRU kernels {p['gru_x']['kernel'].shape}, {p['gru_h']['kernel'].shape} "
+                             f"do not fit torso {hidden} and GRU state {size}")
+    extra = {"gru_x.weight": p["gru_x"]["kernel"].T.copy(), "gru_x.bias": p["gru_x"]["bias"],
+             "gru_h.weight": p["gru_h"]["kernel"].T.copy(), "gru_h.bias": p["gru_h"]["bias"]} \
+        if recurrent else {}
+    return {**extra,
         "conv1.weight": k1.reshape(2, 2, 2, 2, c0).transpose(4, 0, 2, 1, 3).reshape(c0, 1, 4, 4),
         "conv1.bias": p["conv1"]["bias"],
         "conv2.weight": k2.reshape(3, 3, c0, c1).transpose(3, 2, 0, 1),   # (i*3 + j)*C0 + c
@@ -223,16 +252,91 @@ def export_policy_header(policy: Any, path: str | Path | None = None,
     state = policy_state_dict(pol.params, nvec)
     if calib is None:
         calib = policy_frames(pol.env_cfg, 1024, seed=0)
-    net = E.build_network(POLICY_LAYERS, state, (1, ROWS, COLS), calib, "u8",
-                          bias_correction=True)
+    recurrent = "gru_x.weight" in state
+    net = E.build_network(RECURRENT_LAYERS if recurrent else POLICY_LAYERS, state, (1, ROWS, COLS),
+                          calib, "u8", bias_correction=True)
     doc, api = _api(prefix, pol, nvec, j_fixed, params_sha256(pol.params))
+    gru = None
+    if recurrent:
+        gru = {k: state[k] for k in ("gru_h.weight", "gru_h.bias", "pi.weight", "pi.bias")}
+        doc, api = _recurrent_api(prefix, doc, api, nvec, gru)
     body = E.emit_header(net, prefix, softmax=False)
     end = f"#endif /* {prefix.upper()}_H */\n"
     assert body.endswith(end)
     header = doc + body[:-len(end)] + "\n" + api + "\n" + end
     if path is not None:
         atomic_write_text(path, header)
-    return PolicyExport(header, net, pol, nvec, j_fixed)
+    return PolicyExport(header, net, pol, nvec, j_fixed, gru)
+
+
+def _recurrent_api(prefix: str, doc: str, api: str, nvec: tuple, gru: dict) -> tuple[str, str]:
+    """(header comment, entry points) of a recurrent policy: the memoryless ones' decode,
+    with the GRU state, its reset and update, and act / logits that advance it."""
+    P, n = prefix.upper(), sum(nvec)
+    size = gru["gru_h.weight"].shape[1]
+    doc = doc.replace(" * The value head", (
+        f" * RECURRENT (a GRU of {size}): {prefix}_state[{P}_GRU_SIZE] is the policy's memory, "
+        f"carried from\n *   cycle to cycle. Call {prefix}_reset() at each episode's start; "
+        f"each {prefix}_act[_q8] or\n *   {prefix}_logits[_q8] call is ONE control cycle: the torso "
+        f"on img gives the GRU's\n *   input projection ({prefix}_predict[_q8](img, xg)), "
+        f"{prefix}_gru(xg) updates the state\n *   (torch's GRU equations, float32 on both paths), "
+        f"the heads read the state.\n *   The f32 and q8 entry points share the one state: use one "
+        f"of them per episode.\n * The value head"), 1)
+    api = api[:api.index(f"static inline void {prefix}_logits(")]
+    api += (f"/* ---- the recurrent state (see the comment at the top) */\n"
+            f"#define {P}_GRU_SIZE {size}\n"
+            f"static float {prefix}_state[{size}];   /* the GRU state: zeros at an episode's start */\n"
+            + E._array("float", f"{prefix}_gru_h_w_f32", gru["gru_h.weight"])
+            + E._array("float", f"{prefix}_gru_h_b_f32", gru["gru_h.bias"])
+            + E._array("float", f"{prefix}_pi_w_f32", gru["pi.weight"])
+            + E._array("float", f"{prefix}_pi_b_f32", gru["pi.bias"])
+            + f"static inline void {prefix}_reset(void) {{   /* call at an episode's start */\n"
+            f"    int i;\n    for (i = 0; i < {size}; ++i) {prefix}_state[i] = 0.0f;\n}}\n"
+            f"static inline float {prefix}_sigmoidf(float x) {{ return 1.0f / (1.0f + expf(-x)); }}\n"
+            f"/* state <- GRU(xg, state): r, z, n gates as torch.nn.GRU (networks.gru_step) */\n"
+            f"static inline void {prefix}_gru(const float xg[{3 * size}]) {{\n"
+            f"    float hg[{3 * size}];\n    int i;\n"
+            f"    {prefix}_dense_f32({prefix}_state, {size}, {prefix}_gru_h_w_f32, {prefix}_gru_h_b_f32, "
+            f"NULL, {3 * size}, 0, hg, NULL);\n"
+            f"    for (i = 0; i < {size}; ++i) {{\n"
+            f"        float r = {prefix}_sigmoidf(xg[i] + hg[i]);\n"
+            f"        float z = {prefix}_sigmoidf(xg[{size} + i] + hg[{size} + i]);\n"
+            f"        float c = tanhf(xg[{2 * size} + i] + r * hg[{2 * size} + i]);\n"
+            f"        {prefix}_state[i] = (1.0f - z) * c + z * {prefix}_state[i];\n    }}\n}}\n")
+    for suf in ("", "_q8"):
+        api += (f"static inline int {prefix}_logits{suf}(const uint8_t img[{ROWS * COLS}], "
+                f"float logits[{n}]) {{   /* one cycle: advances the state */\n"
+                f"    float xg[{3 * size}];\n"
+                f"    if ({prefix}_predict{suf}(img, xg) < 0 || logits == NULL) return {P}_ERR_NULL;\n"
+                f"    {prefix}_gru(xg);\n"
+                f"    {prefix}_dense_f32({prefix}_state, {size}, {prefix}_pi_w_f32, {prefix}_pi_b_f32, "
+                f"NULL, {n}, 0, logits, NULL);\n    return 0;\n}}\n"
+                f"static inline int {prefix}_act{suf}(const uint8_t img[{ROWS * COLS}], "
+                f"int *duration_index) {{   /* one cycle: advances the state */\n"
+                f"    float logits[{n}];\n"
+                f"    if ({prefix}_logits{suf}(img, logits) < 0) return {P}_ERR_NULL;   /* img NULL */\n"
+                f"    return {prefix}_decode(logits, duration_index);\n}}\n")
+    return doc, api
+
+
+def recurrent_logits(ex: PolicyExport, frames: np.ndarray, resets: np.ndarray, q8: bool = False) -> np.ndarray:
+    """The C header's logits ``(T, n)`` for a sequence of frames ``uint8 (T, 30, 40)`` in numpy
+    (float32, up to ``expf`` / ``tanhf`` rounding): ``resets[t]`` zeroes the state before
+    frame t (``<prefix>_reset``); ``q8``: the int8 torso (``_act_q8``)."""
+    if ex.gru is None:
+        raise ValueError(f"policy {ex.policy.name!r} is not recurrent")
+    xg = E.forward(ex.net, frames, q8=q8).astype(np.float32)
+    w, b = ex.gru["gru_h.weight"], ex.gru["gru_h.bias"]
+    size = w.shape[1]
+    h, out = np.zeros(size, np.float32), []
+    sig = lambda v: np.float32(1.0) / (np.float32(1.0) + np.exp(-v))
+    for x, reset in zip(xg, resets):
+        h = np.zeros_like(h) if reset else h
+        hg = w @ h + b
+        r, z = sig(x[:size] + hg[:size]), sig(x[size:2 * size] + hg[size:2 * size])
+        h = ((1 - z) * np.tanh(x[2 * size:] + r * hg[2 * size:]) + z * h).astype(np.float32)
+        out.append(ex.gru["pi.weight"] @ h + ex.gru["pi.bias"])
+    return np.asarray(out, np.float32)
 
 
 def footprint(header: str, n_logits: int) -> dict[str, Any]:
@@ -245,6 +349,19 @@ def footprint(header: str, n_logits: int) -> dict[str, Any]:
         fp[path]["ram_bytes"] += 2 * 4 * n_logits
     fp["both"]["flash_bytes"] += _ACT_CODE_BYTES
     fp["both"]["ram_bytes"] += 2 * 2 * 4 * n_logits
+    gru = re.search(r"^#define \w+_GRU_SIZE (\d+)$", header, re.M)
+    if gru:   # recurrent: GRU + heads weights (float32, shared), the state, xg / hg on the stack
+        size = int(gru.group(1))
+        weights = sum(4 * int(k) for k in re.findall(r"static const float \w+_(?:gru_h|pi)_[wb]_f32\[(\d+)\]",
+                                                     header))
+        for path in ("f32", "q8"):
+            fp[path]["weights_bytes"] += weights
+            fp[path]["code_bytes_est"] += _GRU_CODE_BYTES
+            fp[path]["flash_bytes"] += weights + _GRU_CODE_BYTES
+            fp[path]["ram_bytes"] += 4 * size + 2 * 4 * 3 * size
+        fp["both"]["flash_bytes"] += weights + 2 * _GRU_CODE_BYTES
+        fp["both"]["ram_bytes"] += 4 * size + 2 * 2 * 4 * 3 * size   # one state for both
+        fp["gru_size"] = size
     for entry in ("f32", "q8", "both"):
         fp[entry]["flash_fraction"] = fp[entry]["flash_bytes"] / E.NRF52840_FLASH_BYTES
         fp[entry]["ram_fraction"] = fp[entry]["ram_bytes"] / E.NRF52840_RAM_BYTES

@@ -129,6 +129,9 @@ def _run_policy(args) -> int:
     atomic_write_json(args.out / "footprint.json", fp)
     print(f"exported policy {pol.name} ({pol.env_cfg.action_mode} head {list(ex.action_nvec)}) "
           f"-> {header_path} ({len(ex.header.encode())} bytes of C)")
+    if ex.gru is not None:
+        print(f"  recurrent: GRU state {p}_state[{fp['gru_size']}]; call {p}_reset() at each episode's "
+              f"start, {p}_act once per cycle (it advances the state)")
     _print_footprint(fp, {"f32": f"{p}_act (float32)", "q8": f"{p}_act_q8 (int8)",
                           "both": "both entry points"})
     return 0
