@@ -176,7 +176,7 @@ def _cached_rollout(env: FavbotEnv, generator, controller, episodes, max_cycles,
     weights and every env number (``EnvParams``) are traced arguments, so Set 1 and Set 2, or
     cells of a vision-latency ablation, share a compile."""
     key = (env.static, id(generator) if generator is not None else None, controller.classify,
-           controller.act, controller.init_memory, episodes, max_cycles, record_frames)
+           controller.act, episodes, max_cycles, record_frames, controller.init_memory)
     if key not in _ROLLOUTS:
         _ROLLOUTS[key] = (generator, make_rollout(env, controller, episodes, max_cycles, record_frames))
     return _ROLLOUTS[key][1]
