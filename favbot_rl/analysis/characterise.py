@@ -35,7 +35,8 @@ class SweepSettings:
     window_s: float = 1.0            # delta_t of Eq. 1-3
     mark_offset_cm: tuple[float, float] = (-1.2, 0.5)  # rear marks at (x, +-y), body frame
     mark_noise_cm: float = 0.005     # tracking noise per mark per frame
-    perturb_scale: float = 1.0       # per-trial robot perturbation (1 = the config's sigmas)
+    perturb_scale: float = 1.0       # per-trial setup perturbation (1 = the config's sigmas)
+    build_scale: float = 0.0         # per-trial build (bristles, centre of mass): 0 = one robot, as the paper's sweep
 
     @property
     def n_frames(self) -> int:
@@ -82,7 +83,7 @@ def make_trial_fn(settings: SweepSettings):
 
     def trial(key, freq_khz, p: RobotParams):
         k_pert, k_ns, k_act, k_mark = jax.random.split(key, 4)
-        p = dynamics.perturb(k_pert, p, settings.perturb_scale)
+        p = dynamics.perturb(k_pert, p, settings.perturb_scale, settings.build_scale)
         ns = dynamics.init_noise(k_ns, p)
         draws = dynamics.draw(k_act, n, dynamics.FRAME_KICK_SLOTS)
         pose0 = jnp.zeros(3, jnp.float32)

@@ -102,12 +102,15 @@ def init_noise_from(z: jnp.ndarray, p: RobotParams) -> NoiseState:
                       jnp.zeros((), z.dtype))
 
 
-def perturb(key: jax.Array, p: RobotParams, scale=1.0) -> RobotParams:
+def perturb(key: jax.Array, p: RobotParams, scale=1.0, build=None) -> RobotParams:
     """Per-episode robot: manufacturing tolerances (bristle lengths, diameters and tilt,
-    centre of mass), resonance shifts, Q / gain spread, friction, floor tilt.
+    centre of mass: the *build*), and the *setup* (resonance shifts, Q / gain spread,
+    friction, floor tilt).
 
     The sigmas are the robot's own (``p.spread``); ``scale`` multiplies every one of them
-    (0 = nominal robot); both may be traced.
+    (0 = nominal robot) and ``build`` (default ``scale``) those of the build alone: a sweep
+    of one robot varies its setup between trials, never its build (``build=0``). The
+    normal draws are the same whatever the scales; all may be traced.
     """
     k = p.num_modes
     z = jax.random.normal(key, (4 + 3 * k + 2 + 2 + 7,))
@@ -115,17 +118,18 @@ def perturb(key: jax.Array, p: RobotParams, scale=1.0) -> RobotParams:
     zcom, ztilt, zmu = z[4 + 3 * k:6 + 3 * k], z[6 + 3 * k:8 + 3 * k], z[1]
     zlen, zdia, zbt = z[8 + 3 * k:11 + 3 * k], z[11 + 3 * k:14 + 3 * k], z[2]
     s = jnp.asarray(scale, jnp.float32)
+    b = s if build is None else jnp.asarray(build, jnp.float32)
     sp = p.spread
     return p.replace(
         f0_scale=p.f0_scale * (1.0 + s * (sp.f0_global_sigma * zg + sp.f0_mode_sigma * zm)),
         mode_q=p.mode_q * jnp.exp(s * sp.q_log_sigma * zq),
         mode_gain=p.mode_gain * jnp.exp(s * sp.gain_log_sigma * zgain),
-        com_cm=p.com_cm + s * sp.com_sigma_cm * zcom,
+        com_cm=p.com_cm + b * sp.com_sigma_cm * zcom,
         mu_s=p.mu_s * jnp.exp(s * sp.mu_log_sigma * zmu),
         tilt_floor_rad=p.tilt_floor_rad + s * jnp.deg2rad(sp.tilt_sigma_deg) * ztilt,
-        length_m=p.length_m * (1.0 + s * sp.length_rel_sigma * zlen),
-        diameter_m=p.diameter_m * (1.0 + s * sp.diameter_rel_sigma * zdia),
-        tilt_rad=p.tilt_rad + s * jnp.deg2rad(sp.bristle_tilt_sigma_deg) * zbt,
+        length_m=p.length_m * (1.0 + b * sp.length_rel_sigma * zlen),
+        diameter_m=p.diameter_m * (1.0 + b * sp.diameter_rel_sigma * zdia),
+        tilt_rad=p.tilt_rad + b * jnp.deg2rad(sp.bristle_tilt_sigma_deg) * zbt,
     )
 
 
