@@ -15,7 +15,8 @@ table drawn from these stated uncertainties:
   swap sides with probability 1/2; 1, 3, 6, 10 and 12 kHz keep their magnitude drawn, sign
   kept, so the low band still alternates.
 
-A member is kept when every paper feature holds on 3 seeds x 8 trials (``check``); the
+A member is kept when every paper feature holds on 3 seeds x 8 trials (``check``) and its
+noise-free maxima on a 0.01 kHz grid stay within 1.25 x the paper's (6.9 cm/s, 0.19 rad/s); the
 script draws until ``--n`` members are kept (at most 3 x n draws) and writes each YAML, its
 target table and ``experiments/results/robot/ensemble.json`` (targets, checks, maxima).
 """
@@ -31,7 +32,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from fit_nominal_robot import TARGETS, check, fit  # noqa: E402
+from fit_nominal_robot import TARGETS, check, fit, prepare_start  # noqa: E402
 
 from favbot_rl import config  # noqa: E402
 from favbot_rl.analysis import calibrate, paper  # noqa: E402
@@ -41,6 +42,7 @@ from favbot_rl.physics.params import load_robot  # noqa: E402
 
 PRINTED = {paper.V_MAX_KHZ: "v", paper.W_MAX_KHZ: "omega"}
 SPREAD = 0.35
+CAP = 1.25          # a member's noise-free maxima on a 0.01 kHz grid: within 1.25 x the paper's
 
 
 def draw_targets(base: calibrate.Sweep, rng: np.random.Generator) -> calibrate.Sweep:
@@ -78,7 +80,7 @@ def main(argv=None) -> dict:
     args = ap.parse_args(argv)
     rng = np.random.default_rng(args.seed)
     base = calibrate.read_sweep_csv(TARGETS)
-    nominal = load_robot("favbot")
+    nominal = prepare_start(load_robot("favbot"), q_clip=(2.25, 29.0))
     out = Path(args.out)
     kept, tried = [], []
     t0 = time.perf_counter()
@@ -90,14 +92,18 @@ def main(argv=None) -> dict:
         fitted, rep = fit(nominal.replace(name=name), targets, starts=args.starts, steps=args.steps,
                           seed=args.seed + draw)
         chk = check(fitted, seeds=(0, 1, 2), trials=8)
-        entry = {"draw": draw, "name": name if chk["all_hold"] else None, "loss": rep["loss"],
+        c = chk["continuous"]
+        chk["within_caps"] = bool(c["max_v_cm_s"] <= CAP * paper.V_MAX_CM_S
+                                  and c["max_abs_omega_rad_s"] <= CAP * paper.W_MAX_RAD_S)
+        keep = chk["all_hold"] and chk["within_caps"]
+        entry = {"draw": draw, "name": name if keep else None, "loss": rep["loss"],
                  "rms_v": rep["rms_v"], "rms_omega": rep["rms_omega"], "check": chk,
                  "targets": {"freq_khz": targets.freq_khz.tolist(), "v_t": targets.v_t.tolist(),
                              "v_l": targets.v_l.tolist(), "omega": targets.omega.tolist()}}
         tried.append(entry)
-        print(json.dumps({"draw": draw, "kept": chk["all_hold"], "failed": [r["failed"] for r in chk["per_seed"]],
+        print(json.dumps({"draw": draw, "kept": keep, "failed": [r["failed"] for r in chk["per_seed"]],
                           "continuous": chk["continuous"], "s": round(time.perf_counter() - t0)}), flush=True)
-        if chk["all_hold"]:
+        if keep:
             config.save(fitted, out / f"{name}.yaml")
             atomic_write_text(out / f"{name}.targets.csv", to_csv(
                 targets, f"ensemble {name}: targets drawn by experiments/fit_ensemble.py (seed {args.seed}, draw {draw})"))

@@ -17,10 +17,15 @@ The whole chain, scripted:
    maxima, stillness inside the bands), margins on the stated maxima and turns, and the same
    facts on robots drawn from the manufacturing tolerances. Multi-start Adam with the dead
    zone sharpening, then L-BFGS; the best start is kept.
-3. The check: the sweep features (``favbot_rl.analysis.paper``) on 10 seeds x 16 trials,
-   the continuous maxima on a 0.01 kHz grid; written beside the YAML as ``.report.json``.
+3. The names (``relabel``): each fitted resonance is named after the beam-theory mode of its
+   bristle nearest to it (the calibration factor closest to 1; its frequency is unchanged).
+4. The check: the sweep features (``favbot_rl.analysis.paper``) on 10 seeds x 16 trials (one
+   robot as built; its setup and the drive noise vary between trials), the continuous maxima
+   on a 0.01 kHz grid; written as ``experiments/results/robot/<name>.report.json``.
 
-``--warm ROBOT`` starts from a fitted robot instead of the plan (the ensemble's fits).
+``--warm ROBOT`` starts from a fitted robot instead of the plan (the ensemble's fits, and a
+further stage of a fit: the shipped nominal robot is the last of a chain of warm-started
+stages, see its report).
 """
 
 from __future__ import annotations
@@ -42,7 +47,7 @@ from favbot_rl.analysis.characterise import run_sweep
 from favbot_rl.config import DATA_ROOT
 from favbot_rl.io import atomic_write_json
 from favbot_rl.physics import model
-from favbot_rl.physics.params import BEAM_EIGENVALUES, BristleConfig, ModeConfig, RobotConfig, load_robot
+from favbot_rl.physics.params import BEAM_EIGENVALUES, BristleConfig, ModeConfig, NoiseConfig, RobotConfig, load_robot
 
 TARGETS = DATA_ROOT / "paper_sweep_targets.csv"
 BRISTLES = (BristleConfig("front", 0.66, 12.0, 0.0), BristleConfig("left", 0.51, 12.0, 120.0),
@@ -62,6 +67,8 @@ PLAN = (
     (0, "free", 3, 56.45, 99.3, -13.6, (0.259, -0.820, 0.548), 0.0541, 30.0),   # 56-58 kHz CW
     (1, "guided", 3, 59.00, -100.3, -71.7, (0.242, 0.705, -0.826), 0.1476, 30.0),  # 59 kHz fastest turn
 )
+#: the manufacturing tolerances every fitted robot carries (NoiseConfig's defaults)
+TOLERANCES = ("length_rel_sigma", "diameter_rel_sigma", "bristle_tilt_sigma_deg", "com_sigma_mm")
 #: the check's seeds and trials
 CHECK_SEEDS, CHECK_TRIALS = tuple(range(10)), 16
 
@@ -95,14 +102,39 @@ def check(cfg: RobotConfig, seeds=CHECK_SEEDS, trials=CHECK_TRIALS) -> dict:
             "continuous": fit_robot.continuous_maxima(cfg.params())}
 
 
+def prepare_start(cfg: RobotConfig, q_clip=(3.0, 20.0)) -> RobotConfig:
+    """The stated manufacturing tolerances (``NoiseConfig``'s defaults: bristle length and
+    diameter 0.5 %, bristle tilt 1 deg, centre of mass 0.5 mm) on ``cfg``, and every Q moved
+    into ``q_clip``, inside the fit's range and clear of its edges (the range is a sigmoid: at
+    an edge the gradient vanishes and the mode cannot move)."""
+    d = NoiseConfig()
+    noise = dataclasses.replace(cfg.noise, **{f: getattr(d, f) for f in TOLERANCES})
+    modes = tuple(dataclasses.replace(m, q=float(np.clip(m.q, *q_clip))) for m in cfg.modes)
+    return cfg.replace(noise=noise, modes=modes)
+
+
+def relabel(cfg: RobotConfig) -> RobotConfig:
+    """Name every fitted resonance after the beam-theory mode of its bristle nearest to it
+    (tip boundary and order with the calibration factor closest to 1); its frequency, and so
+    the response, are unchanged: calib x eigenvalue^2 is kept."""
+    modes = []
+    for m in cfg.modes:
+        lam = BEAM_EIGENVALUES[m.boundary][m.order - 1]
+        options = [(abs(math.log(m.calib * (lam / mu) ** 2)), bc, o + 1, m.calib * (lam / mu) ** 2)
+                   for bc, eigs in BEAM_EIGENVALUES.items() for o, mu in enumerate(eigs)]
+        _, bc, o, calib = min(options)
+        modes.append(dataclasses.replace(m, boundary=bc, order=o, calib=round(calib, 5)))
+    return cfg.replace(modes=tuple(modes))
+
+
 def fit(start: RobotConfig, targets, *, starts: int, steps: int, seed: int, spec=fit_robot.PaperFit(),
         init_noise=None) -> tuple[RobotConfig, dict]:
     base = start.params()
     v0 = calibrate._to_vars(base, spec.q_range)
-    if init_noise is None:   # broad over the shape of each resonance, narrow over where it sits
+    if init_noise is None:   # the starts explore near the start: the loss is rugged (sharp modes, hinges)
         k = base.num_modes
-        init_noise = calibrate.FitVars(jnp.full(k, 0.02), jnp.full(k, 0.5), jnp.full(k, 0.2), jnp.full(k, 0.3),
-                                       jnp.full(k, 0.3), jnp.full((k, 3), 0.2), jnp.float32(0.05))
+        init_noise = calibrate.FitVars(jnp.full(k, 0.01), jnp.full(k, 0.3), jnp.full(k, 0.1), jnp.full(k, 0.1),
+                                       jnp.full(k, 0.1), jnp.full((k, 3), 0.1), jnp.float32(0.02))
     loss = fit_robot.make_loss(targets, base, spec, seed=seed)
     finals, losses = calibrate.optimise(loss, v0, starts=starts, steps=steps, lr=0.01, seed=seed,
                                         init_noise=init_noise, soft_hi=0.3, soft_lo=float(start.softness),
@@ -128,9 +160,10 @@ def main(argv=None) -> dict:
     ap.add_argument("--check-trials", type=int, default=CHECK_TRIALS)
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
-    start = load_robot(args.warm).replace(name=args.name) if args.warm else plan_robot(args.name)
+    start = prepare_start(load_robot(args.warm).replace(name=args.name) if args.warm else plan_robot(args.name))
     targets = calibrate.read_sweep_csv(args.targets)
     fitted, report = fit(start, targets, starts=args.starts, steps=args.steps, seed=args.seed)
+    fitted = relabel(fitted)
     report["fit_s"] = time.perf_counter() - t0
     report["check"] = check(fitted, seeds=range(args.check_seeds), trials=args.check_trials)
     report["targets"] = str(args.targets)

@@ -16,6 +16,9 @@ paper does not print):
 * margins on the maxima the paper states (9 kHz fastest by ``v_margin``, 59 kHz the
   fastest turn by ``w_margin``, 5 kHz the straightest) and on the signs and radii of the
   stated turns;
+* what a sweep of this robot measures (``n_perturb`` trials: the setup and the drive noise
+  drawn, the build as designed, as ``characterise.run_sweep``): the two printed magnitudes
+  and the facts on the trial mean;
 * the same facts on ``n_perturb`` robots drawn from the manufacturing tolerances
   (``dynamics.perturb``: bristle lengths, diameters and tilt, centre of mass, modal spread),
   so that the response to them is smooth and bounded.
@@ -39,7 +42,14 @@ from favbot_rl.physics.params import RobotParams
 @dataclasses.dataclass(frozen=True)
 class PaperFit:
     """The physical priors and the paper's facts a fit must meet (see the module doc)."""
-    q_range: tuple[float, float] = (2.0, 30.0)  # contact resonances: a 2-3 kHz feature at 57 kHz is Q ~ 20-30
+    # Q of a bristle resonance in contact. The literature is qualitative: ground contact
+    # lowers a leg's resonance gain and frequency markedly (Rios, Fleming & Yong, RA-L 2017),
+    # and legged micro-robot models treat each leg mode as a damped second-order system
+    # identified in contact (Qu, Teeple & Oldham, J. Vib. Acoust. 2017); neither prints a Q
+    # for a steel bristle on glass. The paper's own bands bound it: the CW band at 56-58 kHz
+    # spans three 1 kHz steps (a feature 2-3 kHz wide: Q = f0 / width ~ 20-30), every
+    # 1-4 kHz row moves (Q ~ 2), and no printed feature is narrower than 1 kHz at 9-12 kHz.
+    q_range: tuple[float, float] = (2.0, 30.0)
     calib_sigma: float = 0.2        # log-sd of the calibration factor around beam theory
     q_pull: float = 0.02            # weight of mean log Q (smoothness)
     grid_khz: float = 0.05          # the continuous-response grid of the nominal robot
@@ -51,12 +61,22 @@ class PaperFit:
     straight_factor: float = 2.0    # curvature(5 kHz) x this <= every other 1-12 kHz curvature
     tight_radius_cm: float = 4.0    # 56-62 kHz: v <= this x |omega|
     lateral_factor: float = 1.3     # 35, 56-62 kHz: |v_l| >= this x |v_t|
-    n_perturb: int = 16             # tolerance robots per loss evaluation
-    weak_rows: tuple[int, ...] = tuple(f for f in range(1, 13) if f != paper.V_MAX_KHZ) + (35, 56, 57, 58, 60, 61, 62)
+    n_perturb: int = 24             # sweep trials and tolerance robots per loss evaluation
+    # the unprinted rows, weighted down, but for the tables' commanded 5, 11 and 57 kHz (closed loop)
+    weak_rows: tuple[int, ...] = tuple(f for f in range(1, 13) if f not in (5, 9, 11)) + (35, 56, 58, 60, 61, 62)
     weak_weight: float = 0.3        # misfit weight of the rows the paper does not print
     dead_margin: float = 0.3        # no-motion rows: every contact this far below friction
     live_margin: float = 0.15       # moving rows: the most driven contact this far above it
     sensitive_khz: tuple[int, ...] = (9, 10, 11)   # the erratic modes: above the bounce threshold
+    bounce_weight: float = 30.0     # the erratic modes above it, the others below
+    erratic_factor: float = 2.2     # the sweep's omega spread at 9-11 kHz over that at 5 kHz (the paper: 1.5)
+    turns_weight: float = 0.3       # Set 1's turn signs beyond the sampling error of a sweep
+    band_weight: float = 0.2        # the unprinted speeds within a factor of 2 of the table's
+    noisy_facts_weight: float = 2.0  # the facts on the noisy mean of the tolerance robots (what a sweep measures)
+
+
+_TRIAL_S = 200 / 30      # a sweep trial (characterise.SweepSettings)
+_TRIAL_EFF = (_TRIAL_S - 4.0 / 3.0) / (_TRIAL_S - 1.0) ** 2
 
 
 def _dead_mask(freqs) -> jnp.ndarray:
@@ -91,7 +111,7 @@ def _fact_hinges(tab: jnp.ndarray, spec: PaperFit) -> jnp.ndarray:
                                                                                  jnp.abs(w[at(59)]))
     forward = jnp.stack([0.5 - tab[at(2), 0], 0.5 - tab[at(8), 0]])
     terms = [(spec.v_margin - (v[at(9)] - v_other)) / 0.5, (spec.w_margin - (jnp.abs(w[at(59)]) - w_other)) / 0.02,
-             cw / 0.02, ccw / 0.02, tight / 0.5, lateral / 0.3, straight / 0.02, set2 / 0.02, forward / 0.5]
+             cw / 0.02, ccw / 0.02, tight / 0.05, lateral / 0.03, straight / 0.02, set2 / 0.02, forward / 0.5]
     return sum(jnp.sum(_hinge(t)) for t in terms)
 
 
@@ -100,9 +120,11 @@ def _speed(tw) -> jnp.ndarray:
     return jnp.sqrt(tw[..., 0] ** 2 + tw[..., 1] ** 2 + 1e-12)
 
 
-def _caps(v, w, spec: PaperFit) -> jnp.ndarray:
-    return (jnp.mean(_hinge(v - spec.cap * paper.V_MAX_CM_S))
-            + jnp.mean(_hinge((jnp.abs(w) - spec.cap * paper.W_MAX_RAD_S) / 0.02)))
+def _caps(v, w, spec: PaperFit, step_khz: float) -> jnp.ndarray:
+    """The excess over the caps integrated over frequency (per kHz: a narrow peak counts as
+    much on any grid, and is not diluted by the rest of the band)."""
+    return step_khz * (jnp.sum(_hinge(v - spec.cap * paper.V_MAX_CM_S))
+                       + jnp.sum(_hinge((jnp.abs(w) - spec.cap * paper.W_MAX_RAD_S) / 0.02)))
 
 
 def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), seed: int = 0,
@@ -123,21 +145,60 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
     dead_grid = _dead_mask(np.asarray(grid))
     keys = jax.random.split(jax.random.PRNGKey(seed), spec.n_perturb)
 
+    order = np.argsort(np.asarray(targets.freq_khz))
+    if not np.array_equal(np.asarray(targets.freq_khz)[order], np.arange(1, 101)):
+        raise ValueError("the target table must hold every commanded frequency 1..100 kHz once, got "
+                         f"{sorted(np.asarray(targets.freq_khz).tolist())!r}")
+    target_speed = jnp.asarray(np.hypot(targets.v_t, targets.v_l)[order], jnp.float32)
+    band_rows = jnp.asarray([f in paper.MOVING_KHZ and f != paper.V_MAX_KHZ for f in range(1, 101)], jnp.float32)
+    order = jnp.asarray(order)
+
     def loss(v: FitVars, softness, ramp=1.0):
         p = _to_params(v, base, softness, spec.q_range)
         twists = jax.vmap(model.twist, in_axes=(0, None, None))
 
-        def robot(key):   # a tolerance robot: its noisy twist at the targets, its facts, its caps
-            k1, k2 = jax.random.split(key)
-            q = dynamics.perturb(k1, p)
-            ns = dynamics.init_noise(k2, q)
+        def robot(key):
+            """One trial of the sweep (this robot as built, its setup and noise drawn): its
+            noisy twist at the targets; and one tolerance robot (build drawn too): its facts
+            and caps."""
+            k1, k2, k3 = jax.random.split(key, 3)
+            s = dynamics.perturb(k1, p, 1.0, build=0.0)
+            ns = dynamics.init_noise(k2, s)
+            ds = model.derive(s)
+            tw_s, bounce_s = jax.vmap(lambda f: model.twist_and_bounce(f, s, ds, ns.f0, ns.mu))(freqs)
+            noisy = tw_s * (1.0 + ns.speed)
+            # the heading's variance rate from the kicks and the diffusion (rad^2 / s)
+            n, spd = s.noise, _speed(noisy)
+            rate = (n.kick_rate_per_cm * n.kick_sigma_rad ** 2 + n.heading_diffusion) * spd \
+                + n.bounce_kick_rate * n.bounce_kick_sigma_rad ** 2 * bounce_s
+            q = dynamics.perturb(k3, p)
             d = model.derive(q)
-            noisy = jax.vmap(lambda f: model.twist(f, q, d, ns.f0, ns.mu))(freqs) * (1.0 + ns.speed)
             tab = twists(table, q, d)
             tw = twists(coarse, q, d)
-            return noisy, _fact_hinges(tab, spec), _caps(_speed(tw), tw[:, 2], spec)
-        noisy, facts_r, caps_r = jax.vmap(robot)(keys)
+            return noisy, rate, _fact_hinges(tab, spec), _caps(_speed(tw), tw[:, 2], spec, spec.perturbed_grid_khz)
+        noisy, rate, facts_r, caps_r = jax.vmap(robot)(keys)
         pred = jnp.mean(noisy, axis=0)
+        # what a sweep measures: the trial mean over tolerance robots, its speed the mean |v|
+        pred_tab = pred[order]
+        noisy_speed = jnp.mean(_speed(noisy), axis=0)[order]
+        # the trial-to-trial spread of a sweep's omega: the setup's, plus the kicks' over a
+        # trial (a mean of 1 s increments over T s: variance ~ rate (T - 4/3) / (T - 1)^2)
+        omega_std = jnp.sqrt(jnp.var(noisy[..., 2], axis=0) + jnp.mean(rate, axis=0) * _TRIAL_EFF)[order]
+        erratic = sum(_hinge((spec.erratic_factor * omega_std[paper.STRAIGHTEST_KHZ - 1] - omega_std[f - 1]) / 0.02)
+                      for f in spec.sensitive_khz)
+        # 5 kHz the straightest as a 16-trial sweep sees it: its mean omega carries the
+        # sampling error of the trials (std / 4), every other 1-12 kHz row its mean
+        low = jnp.arange(12)
+        curv = jnp.abs(pred_tab[low, 2]) / (noisy_speed[low] + 0.05)
+        s5 = paper.STRAIGHTEST_KHZ - 1
+        curv5 = jnp.sqrt(pred_tab[s5, 2] ** 2 + (omega_std[s5] / 4.0) ** 2) / (noisy_speed[s5] + 0.05)
+        straight = _hinge((spec.straight_factor * curv5 - jnp.min(jnp.where(low != s5, curv, jnp.inf))) / 0.01)
+        # Set 1's turns (9 kHz CW, 11 kHz CCW) hold their sign in a 16-trial mean: 3 sampling errors
+        err = omega_std / 4.0
+        turns = _hinge((3.0 * err[8] + pred_tab[8, 2]) / 0.01) + _hinge((3.0 * err[10] - pred_tab[10, 2]) / 0.01)
+        # the unprinted speeds as a band: within a factor of 2 of the plausible value
+        band = jnp.sum(band_rows * (_hinge((0.5 * target_speed - noisy_speed) / (0.05 + 0.1 * target_speed))
+                                    + _hinge((noisy_speed - 2.0 * target_speed) / (0.05 + 0.2 * target_speed))))
         fit = jnp.sum(weight[:, None] * optax.huber_loss(pred / scale, target / scale, delta=1.0)) \
             / (3.0 * jnp.sum(weight))
         d = model.derive(p)
@@ -152,14 +213,21 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
         tab = twists(table, p, d)
         tw = twists(grid, p, d)
         prior = jnp.mean((jnp.log(p.mode_calib) / spec.calib_sigma) ** 2)
-        # the paper's two printed magnitudes, noise-free, inside half their stated spread
-        printed = (_hinge((jnp.abs(_speed(tab[paper.V_MAX_KHZ - 1]) - paper.V_MAX_CM_S) - 0.2) / 0.2)
-                   + _hinge((jnp.abs(tab[paper.W_MAX_KHZ - 1, 2] - paper.W_MAX_RAD_S) - 0.01) / 0.01))
+        # the paper's two printed magnitudes as a sweep measures them (the noisy trial mean over
+        # tolerance robots), inside half their stated spread
+        printed = (_hinge((jnp.abs(noisy_speed[paper.V_MAX_KHZ - 1] - paper.V_MAX_CM_S) - 0.5 * paper.V_TOL)
+                          / (0.5 * paper.V_TOL))
+                   + _hinge((jnp.abs(pred_tab[paper.W_MAX_KHZ - 1, 2] - paper.W_MAX_RAD_S) - 0.5 * paper.W_TOL)
+                            / (0.5 * paper.W_TOL)))
         # the facts and caps come in gradually (``ramp`` 0 -> 1 over the first half of the fit)
         parts = {"fit": fit, "friction": 100.0 * jnp.mean(friction ** 2), "dead_grid": 100.0 * dead,
-                 "bounce": 10.0 * jnp.mean(bounce ** 2), "facts": ramp * 0.5 * _fact_hinges(tab, spec),
+                 "bounce": spec.bounce_weight * jnp.mean(bounce ** 2), "facts": ramp * 0.5 * _fact_hinges(tab, spec),
                  "facts_perturbed": ramp * 0.1 * jnp.mean(facts_r),
-                 "caps": ramp * 5.0 * _caps(_speed(tw), tw[:, 2], spec),
+                 "facts_noisy": ramp * spec.noisy_facts_weight * _fact_hinges(pred_tab, spec),
+                 "erratic": ramp * spec.noisy_facts_weight * erratic,
+                 "straight_noisy": ramp * spec.noisy_facts_weight * straight,
+                 "turns_noisy": ramp * spec.turns_weight * turns, "band": ramp * spec.band_weight * band,
+                 "caps": ramp * 5.0 * _caps(_speed(tw), tw[:, 2], spec, spec.grid_khz),
                  "caps_perturbed": ramp * 1.0 * jnp.mean(caps_r), "calib_prior": 1e-2 * prior,
                  "q_pull": spec.q_pull * jnp.mean(jnp.log(p.mode_q)), "printed": 10.0 * printed}
         return parts if terms else sum(parts.values())
