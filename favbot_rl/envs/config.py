@@ -68,7 +68,7 @@ class EnvConfig:
     modes_table: str = "set1"             # action_mode "modes": the actuation table (configs/actuation/ or YAML)
     observation: Observation = "pixels"   # uint8 (30, 40) frame | float32 (4,) CNN probs | float32 (4,) bearing
     substep_s: float = 5.0                # longest integration piece of a drive (results do not depend on it)
-    kick_slots: int = 12                  # heading kicks drawn per piece at most (tail mass: tests/physics)
+    kick_slots: int = 16                  # heading kicks drawn per piece at most (tail mass: tests/physics)
     vision_s: float = 3.59                # vision pipeline time (paper: 3.59 +- 0.12 s)
     vision_std_s: float = 0.12
     success_radius_cm: float = 4.0        # robot centre within this of the star: reached

@@ -141,16 +141,18 @@ def test_ou_integral_moments():
 
 
 def test_kick_slots_hold_the_poisson_tail(params):
-    """The static kick slots (12 per piece in the env, 3 per video frame in the sweep) leave
-    a tail mass below 1e-3 at every commanded frequency of the nominal robot."""
+    """The static kick slots (``EnvConfig.kick_slots`` per piece in the env, 3 per video frame
+    in the sweep) leave a tail mass below 1e-3 at every commanded frequency of the nominal robot."""
     from scipy import stats
+
+    from favbot_rl.envs.config import EnvConfig
 
     d = model.derive(params)
     n = params.noise
     tw, bounce = jax.vmap(lambda f: model.twist_and_bounce(f, params, d))(jnp.arange(1.0, 101.0))
     lam = n.kick_rate_per_cm * jnp.hypot(tw[:, 0], tw[:, 1]) + n.bounce_kick_rate * bounce
     op = 5.0 * (1 + 4 * float(n.speed_sigma))            # the longest drive, speed 4 sigma up
-    assert float(stats.poisson.sf(12, float(lam.max()) * op)) < 1e-3
+    assert float(stats.poisson.sf(EnvConfig().kick_slots, float(lam.max()) * op)) < 1e-3
     assert float(stats.poisson.sf(dynamics.FRAME_KICK_SLOTS, float(lam.max()) * op / 30 / 5.0)) < 1e-3
 
 

@@ -8,7 +8,7 @@ camera: default           # configs/camera/<name>.yaml or a YAML path
 action_mode: frequency    # frequency: Discrete(100) | duration: MultiDiscrete([100, 50]) | duration_flat: Discrete(5000)
 duration_s: 1.0           # actuation time of the frequency-only action (multiple of 0.1 s)
 substep_s: 5.0            # longest integration piece of a drive, s (results do not depend on it)
-kick_slots: 12            # heading kicks drawn per piece at most
+kick_slots: 16            # heading kicks drawn per piece at most
 vision_s: 3.59            # vision pipeline time, s (paper: 3.59 +- 0.12 s)
 vision_std_s: 0.12
 success_radius_cm: 4.0    # robot centre within this of the star: reached (terminates)
