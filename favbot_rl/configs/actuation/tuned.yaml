@@ -1,9 +1,9 @@
 # Tuned actuation table (favbot_rl.analysis.tune_table): optuna TPE over the four
-# (frequency within 6 kHz of set1's, duration) pairs, 100 trials,
+# (frequency within 6 kHz of set1's, duration) pairs, 300 trials,
 # objective the mean time with failures counted at the time limit on 200 validation episodes (seed 5000) of static.
-# Best: trial 74, 48.92 s (success 1.000).
-# Generated, do not edit: favbot-rl tune-table --out favbot_rl/configs/actuation/tuned.yaml --budget 100 --seed 0 --episodes 200 --val-seed 5000 --controller table --freq-window 6 --around set1 --task static
-straight: {freq_khz: 6, duration_s: 3.5}
-left: {freq_khz: 11, duration_s: 3.9}
-right: {freq_khz: 9, duration_s: 1.4}
-search: {freq_khz: 57, duration_s: 2.6}
+# Best: trial 274, 67.90 s (success 0.990).
+# Generated, do not edit: favbot-rl tune-table --out favbot_rl/configs/actuation/tuned.yaml --budget 300 --seed 0 --episodes 200 --val-seed 5000 --controller table --freq-window 6 --around set1 --task static
+straight: {freq_khz: 3, duration_s: 3.7}
+left: {freq_khz: 10, duration_s: 3.4}
+right: {freq_khz: 5, duration_s: 3.7}
+search: {freq_khz: 57, duration_s: 2.9}
