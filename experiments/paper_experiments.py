@@ -89,6 +89,14 @@ def _f(stat, d=1):
     return f"{stat['mean']:.{d}f}" + ("" if lo is None else f" [{lo:.{d}f}, {hi:.{d}f}]")
 
 
+def _vs(a: dict, b: dict) -> str:
+    """How statistic ``a`` compares with ``b``: by their 95 % CIs, not by their means alone."""
+    (alo, ahi), (blo, bhi) = a["ci95"], b["ci95"]
+    if None in (alo, ahi, blo, bhi) or (alo <= bhi and blo <= ahi):
+        return "level with (CIs overlap)"
+    return "above" if a["mean"] > b["mean"] else "below"
+
+
 def write_summary(res: dict, out: Path) -> None:
     rows = []
     for scen in ("static", "moving"):
@@ -142,10 +150,11 @@ measured mean heading change per cycle (CCW +), Set 2 LEFT {tpc['set2']['LEFT']:
 {tpc['set2']['RIGHT']:+.1f} deg, against Set 1 LEFT {tpc['set1']['LEFT']:+.1f} deg and RIGHT
 {tpc['set1']['RIGHT']:+.1f} deg (SEARCH {tpc['set1']['SEARCH']:+.1f} deg). A side third of the 60 deg
 view is 20 deg wide, so a Set 2 turn can carry the star from one side third across to the
-other, while a Set 1 turn only nudges it. Set 2 also succeeds less often
-({100 * s2['success_rate']['mean']:.1f} % vs {100 * s1['success_rate']['mean']:.1f} %) and needs
-more SEARCH cycles ({_f(s2['search_cycles'])} vs {_f(s1['search_cycles'])}), i.e. it loses the
-star more: the paper's "risk of oscillation and missed detection" with long, strong actuations.
+other, while a Set 1 turn only nudges it. Against Set 1 on the same worlds, Set 2's success is
+{_vs(s2['success_rate'], s1['success_rate'])} Set 1's ({_f(s2['success_rate'], 3)} vs {_f(s1['success_rate'], 3)}),
+its mission time {_vs(s2['mission_time_s'], s1['mission_time_s'])} ({_f(s2['mission_time_s'])} vs {_f(s1['mission_time_s'])} s)
+and its SEARCH cycles {_vs(s2['search_cycles'], s1['search_cycles'])} ({_f(s2['search_cycles'])} vs {_f(s1['search_cycles'])}).
+{"So the over-correction costs Set 2 the star more often: the paper's risk of oscillation and missed detection." if _vs(s2['search_cycles'], s1['search_cycles']) == "above" else "So the over-correction shows in the reversals, but on this model it does not make Set 2 lose the star more often than Set 1."}
 
 ## Experiment 3: moving target
 See the moving rows above and `fig10c_moving.png`.
