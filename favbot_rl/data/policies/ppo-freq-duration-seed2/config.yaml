@@ -23,6 +23,7 @@ reward_time: 0.15
 observation: null
 action_mode: null
 modes_table: null
+robot_pool: null
 seed: 2
 total_timesteps: 2457600
 num_envs: 256
@@ -43,6 +44,8 @@ channels:
 - 8
 - 16
 hidden: 64
+recurrent: false
+gru_size: 64
 updates_per_chunk: 10
 checkpoint_every: 1
 keep_checkpoints: 30

@@ -6,7 +6,7 @@ duration_s: 1.0
 modes_table: set1
 observation: pixels
 substep_s: 5.0
-kick_slots: 12
+kick_slots: 16
 vision_s: 3.59
 vision_std_s: 0.12
 success_radius_cm: 4.0
