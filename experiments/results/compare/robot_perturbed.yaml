@@ -14,125 +14,125 @@ bristles:
   angle_deg: -120.0
 modes:
 - bristle: 1
-  boundary: free
+  boundary: guided
   order: 1
-  calib: 0.902804
-  q: 1.859
-  gain: 0.09079
-  phi_deg: -0.615
-  psi_deg: 32.525
+  calib: 1.1809355
+  q: 2.525
+  gain: 0.2238
+  phi_deg: -4.085
+  psi_deg: -17.66
   share:
-  - 0.95415
-  - 0.75459
-  - 0.88007
+  - 1.71469
+  - -0.65652
+  - -0.49357
 - bristle: 1
   boundary: guided
   order: 1
-  calib: 0.929518
-  q: 2.012
-  gain: 0.26213
-  phi_deg: 0.442
-  psi_deg: -52.312
+  calib: 0.9281689999999999
+  q: 3.479
+  gain: 0.05441
+  phi_deg: 49.219
+  psi_deg: -171.778
   share:
-  - 0.84352
-  - 0.91356
-  - 0.81018
+  - 0.7688
+  - 0.90535
+  - 0.78047
 - bristle: 0
   boundary: guided
   order: 1
-  calib: 1.027729
-  q: 13.275
-  gain: 0.16026
-  phi_deg: 3.451
-  psi_deg: -13.098
+  calib: 1.1039284999999999
+  q: 4.2
+  gain: 0.10802
+  phi_deg: 26.057
+  psi_deg: 15.409
   share:
-  - 0.68251
-  - 0.78853
-  - 0.88888
+  - 0.23849
+  - 0.65718
+  - 0.84717
 - bristle: 2
   boundary: guided
   order: 1
-  calib: 1.1306425
-  q: 7.264
-  gain: 0.03262
-  phi_deg: -78.408
-  psi_deg: -3.513
+  calib: 1.2707675
+  q: 11.019
+  gain: 0.01973
+  phi_deg: -164.433
+  psi_deg: -79.697
   share:
-  - 0.47189
-  - 1.10656
-  - 0.6281
+  - 0.30679
+  - 0.69733
+  - 1.16514
 - bristle: 1
   boundary: pinned
   order: 1
-  calib: 0.8540975
-  q: 5.06
-  gain: 0.09126
-  phi_deg: -0.317
-  psi_deg: 33.109
+  calib: 0.8201539999999999
+  q: 5.909
+  gain: 0.05491
+  phi_deg: -2.312
+  psi_deg: 41.748
   share:
-  - 5.50155
-  - 0.81082
-  - 0.70453
+  - 5.67929
+  - -1.30155
+  - -1.09993
 - bristle: 2
   boundary: pinned
   order: 1
-  calib: 0.649572
-  q: 30.725
-  gain: 0.12172
-  phi_deg: 0.003
-  psi_deg: -8.574
+  calib: 0.605397
+  q: 10.16
+  gain: 0.11959
+  phi_deg: 3.582
+  psi_deg: -101.946
   share:
-  - 0.01302
-  - 0.92715
-  - 0.97141
+  - -1.97921
+  - 0.49002
+  - 0.77401
 - bristle: 1
   boundary: pinned
   order: 2
-  calib: 0.9611624999999999
-  q: 38.369
-  gain: 0.04665
-  phi_deg: 75.771
-  psi_deg: -8.577
+  calib: 0.962236
+  q: 18.201
+  gain: 0.05939
+  phi_deg: 107.85
+  psi_deg: -22.83
   share:
-  - 0.9642
-  - 0.97366
-  - -0.91835
+  - 0.04077
+  - 1.34033
+  - -0.24412
 - bristle: 2
-  boundary: pinned
-  order: 2
-  calib: 1.0942005000000001
-  q: 39.866
-  gain: 0.06529
-  phi_deg: -96.115
-  psi_deg: 13.442
+  boundary: free
+  order: 3
+  calib: 0.891423
+  q: 20.183
+  gain: 0.06034
+  phi_deg: -72.654
+  psi_deg: -49.091
   share:
-  - 0.72509
-  - 0.89889
-  - -0.90534
+  - 0.61972
+  - 1.1955
+  - -0.71508
 - bristle: 0
   boundary: free
   order: 3
-  calib: 0.9703965
-  q: 101.844
-  gain: 0.05405
-  phi_deg: 99.301
-  psi_deg: -13.562
+  calib: 1.003485
+  q: 16.441
+  gain: 0.11515
+  phi_deg: 97.381
+  psi_deg: 85.039
   share:
-  - 0.25943
-  - -0.81954
-  - 0.54779
+  - 0.07157
+  - -1.29776
+  - 1.04398
 - bristle: 1
   boundary: guided
   order: 3
-  calib: 1.0848905
-  q: 32.44
-  gain: 0.14759
-  phi_deg: -100.282
-  psi_deg: -71.724
+  calib: 1.0725025
+  q: 19.506
+  gain: 0.14158
+  phi_deg: -100.058
+  psi_deg: -89.649
   share:
-  - 0.24237
-  - 0.70493
-  - -0.82557
+  - -0.10876
+  - 0.72882
+  - -1.04216
 youngs_modulus_gpa: 193.0
 density_kg_m3: 8000.0
 tilt_deg: 20.0
@@ -149,14 +149,14 @@ rolloff_khz: 23.0
 mu_s: 1.0
 softness: 0.02
 bounce_threshold: 2.0
-speed_scale_cm_s: 16.20094
+speed_scale_cm_s: 15.48361
 tilt_drift_cm_s_per_deg: 0.3
 substrate: glass
 noise:
-  length_rel_sigma: 0.0
-  diameter_rel_sigma: 0.0
-  bristle_tilt_sigma_deg: 0.0
-  com_sigma_mm: 0.02
+  length_rel_sigma: 0.005
+  diameter_rel_sigma: 0.005
+  bristle_tilt_sigma_deg: 1.0
+  com_sigma_mm: 0.5
   f0_global_sigma: 0.001
   f0_mode_sigma: 0.001
   q_log_sigma: 0.03
