@@ -16,7 +16,8 @@ table drawn from these stated uncertainties:
   kept, so the low band still alternates.
 
 A member is kept when every paper feature holds on 3 seeds x 8 trials (``check``) and its
-noise-free maxima on a 0.01 kHz grid stay within 1.25 x the paper's (6.9 cm/s, 0.19 rad/s); the
+noise-free maxima on a 0.01 kHz grid stay within 1.25 x the paper's (6.9 cm/s, 0.19 rad/s);
+its loss takes the sampling error of those 8-trial sweeps (``PaperFit.sweep_trials``); the
 script draws until ``--n`` members are kept (at most 3 x n draws) and writes each YAML, its
 target table and ``experiments/results/robot/ensemble.json`` (targets, checks, maxima).
 """
@@ -35,7 +36,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from fit_nominal_robot import TARGETS, check, fit, prepare_start  # noqa: E402
 
 from favbot_rl import config  # noqa: E402
-from favbot_rl.analysis import calibrate, paper  # noqa: E402
+from favbot_rl.analysis import calibrate, fit_robot, paper  # noqa: E402
 from favbot_rl.config import CONFIG_ROOT  # noqa: E402
 from favbot_rl.io import atomic_write_json, atomic_write_text  # noqa: E402
 from favbot_rl.physics.params import load_robot  # noqa: E402
@@ -43,6 +44,8 @@ from favbot_rl.physics.params import load_robot  # noqa: E402
 PRINTED = {paper.V_MAX_KHZ: "v", paper.W_MAX_KHZ: "omega"}
 SPREAD = 0.35
 CAP = 1.25          # a member's noise-free maxima on a 0.01 kHz grid: within 1.25 x the paper's
+CHECK_TRIALS = 8    # a member is checked on sweeps of 8 trials (3 seeds) ...
+SPEC = fit_robot.PaperFit(sweep_trials=CHECK_TRIALS)   # ... so its loss allows for their sampling error
 
 
 def draw_targets(base: calibrate.Sweep, rng: np.random.Generator) -> calibrate.Sweep:
@@ -90,8 +93,8 @@ def main(argv=None) -> dict:
         name = f"member{len(kept):02d}"
         targets = draw_targets(base, rng)
         fitted, rep = fit(nominal.replace(name=name), targets, starts=args.starts, steps=args.steps,
-                          seed=args.seed + draw)
-        chk = check(fitted, seeds=(0, 1, 2), trials=8)
+                          seed=args.seed + draw, spec=SPEC)
+        chk = check(fitted, seeds=(0, 1, 2), trials=CHECK_TRIALS)
         c = chk["continuous"]
         chk["within_caps"] = bool(c["max_v_cm_s"] <= CAP * paper.V_MAX_CM_S
                                   and c["max_abs_omega_rad_s"] <= CAP * paper.W_MAX_RAD_S)

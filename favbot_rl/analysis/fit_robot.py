@@ -73,6 +73,7 @@ class PaperFit:
     turns_weight: float = 0.3       # Set 1's turn signs beyond the sampling error of a sweep
     band_weight: float = 0.2        # the unprinted speeds within a factor of 2 of the table's
     noisy_facts_weight: float = 2.0  # the facts on the noisy mean of the tolerance robots (what a sweep measures)
+    sweep_trials: int = 16          # trials of the sweep the facts are checked on: its sampling error is std / sqrt(this)
 
 
 _TRIAL_S = 200 / 30      # a sweep trial (characterise.SweepSettings)
@@ -186,15 +187,15 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
         omega_std = jnp.sqrt(jnp.var(noisy[..., 2], axis=0) + jnp.mean(rate, axis=0) * _TRIAL_EFF)[order]
         erratic = sum(_hinge((spec.erratic_factor * omega_std[paper.STRAIGHTEST_KHZ - 1] - omega_std[f - 1]) / 0.02)
                       for f in spec.sensitive_khz)
-        # 5 kHz the straightest as a 16-trial sweep sees it: its mean omega carries the
-        # sampling error of the trials (std / 4), every other 1-12 kHz row its mean
+        # 5 kHz the straightest as a sweep of ``sweep_trials`` trials sees it: its mean omega
+        # carries the sampling error of the trials (std / sqrt(trials)), every other 1-12 kHz row its mean
         low = jnp.arange(12)
         curv = jnp.abs(pred_tab[low, 2]) / (noisy_speed[low] + 0.05)
         s5 = paper.STRAIGHTEST_KHZ - 1
-        curv5 = jnp.sqrt(pred_tab[s5, 2] ** 2 + (omega_std[s5] / 4.0) ** 2) / (noisy_speed[s5] + 0.05)
+        err = omega_std / jnp.sqrt(jnp.float32(spec.sweep_trials))
+        curv5 = jnp.sqrt(pred_tab[s5, 2] ** 2 + err[s5] ** 2) / (noisy_speed[s5] + 0.05)
         straight = _hinge((spec.straight_factor * curv5 - jnp.min(jnp.where(low != s5, curv, jnp.inf))) / 0.01)
-        # Set 1's turns (9 kHz CW, 11 kHz CCW) hold their sign in a 16-trial mean: 3 sampling errors
-        err = omega_std / 4.0
+        # Set 1's turns (9 kHz CW, 11 kHz CCW) hold their sign in the sweep's mean: 3 sampling errors
         turns = _hinge((3.0 * err[8] + pred_tab[8, 2]) / 0.01) + _hinge((3.0 * err[10] - pred_tab[10, 2]) / 0.01)
         # the unprinted speeds as a band: within a factor of 2 of the plausible value
         band = jnp.sum(band_rows * (_hinge((0.5 * target_speed - noisy_speed) / (0.05 + 0.1 * target_speed))
