@@ -10,7 +10,8 @@ for those and scattered back; a step with more finished envs than the largest ca
 (e.g. the first, synchronised, time-outs) draws for every env and selects, as a plain
 ``where(done, fresh, sim)`` would. The branch is a ``lax.switch`` on the number of
 finished envs, so a step with none draws nothing. Every path gives env i the scenario of
-its own key, so rollouts are the same whatever path a step takes (tested bitwise).
+its own key, so rollouts are the same whatever path a step takes (tested: integers and
+keys bitwise, floats to float32 rounding, as XLA may vectorise a batch of 1 and of N apart).
 """
 
 from __future__ import annotations

@@ -14,12 +14,15 @@ from favbot_rl import config as cfgio
 from favbot_rl.physics import model
 from favbot_rl.physics.params import NoiseConfig, load_robot
 
-#: the perturbation to recover: mode index -> factor (modes 1, 2, 4 resonate at 3.8, 5.4,
-#: 9.6 kHz, where the sweep is densely informative)
-CALIB_SCALE = {2: 1.03, 3: 0.97, 5: 1.03}   # modes with Q >= 7: identifiable
+#: the perturbation to recover: mode index -> factor. On the refitted robot modes 5 and 6
+#: (10.5 kHz, Q 10; 35 kHz, Q 18) are identified from a noise-free sweep to 0.4 %; the others
+#: are not: a fit-back matching the data to 0.02 cm/s moves the 8.0 kHz mode's factor by 5-6 %
+#: and the 58-62 kHz modes' by 2-4 % (measured with 5 % / 3 % perturbations), trading them
+#: against their neighbours. 5 % at 10.5 kHz keeps the nominal misfit over 5x the tolerance.
+CALIB_SCALE = {5: 1.05, 6: 1.03}
 GAIN_SCALE = {0: 1.15, 2: 0.85, 4: 1.15, 8: 0.85}
 MISSING_KHZ = (20, 40, 80)             # missing frequencies are allowed
-#: Stated tolerances of the fit-back by a 2-start x 300-step fit (nominal misfit: 0.30 cm/s,
+#: Stated tolerances of the fit-back by a 2-start x 300-step fit (set on the earlier robot, nominal misfit 0.30 cm/s,
 #: 0.021 rad/s). Measured over 8 runs with 1e-6 jitter on the data: rms v 0.022-0.027 cm/s,
 #: rms omega 0.0016-0.0054 rad/s, calibration factors within 0.0081 (Adam on this loss
 #: is sensitive to the last digits of the data, hence the margins).
@@ -67,7 +70,7 @@ def test_fit_back_recovers_a_perturbed_robot(tmp_path, capsys):
     rms_v, rms_w = np.sqrt(np.mean(err[:, :2] ** 2)), np.sqrt(np.mean(err[:, 2] ** 2))
     nominal = np.asarray(twist_table(base.params()), np.float64)[np.array(freqs) - 1] \
         - data[np.array(freqs) - 1]
-    # the perturbation is large (nominal misfit ~0.30 cm/s, 0.021 rad/s) and the fit removes it
+    # the perturbation is large (nominal misfit over 5x the tolerance) and the fit removes it
     assert np.sqrt(np.mean(nominal[:, :2] ** 2)) > 5 * TOL_RMS_V
     assert rms_v < TOL_RMS_V and rms_w < TOL_RMS_OMEGA, (rms_v, rms_w)
     for k in CALIB_SCALE:

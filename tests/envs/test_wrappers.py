@@ -31,7 +31,11 @@ def test_default_caps():
 
 
 @pytest.mark.slow
-def test_compacted_resets_match_drawing_for_every_env_bitwise():
+def test_compacted_resets_match_drawing_for_every_env():
+    """Every path draws env i's scenario from env i's key: integers, keys and flags equal
+    bitwise, floats to float32 rounding (XLA may vectorise the scenario's trigonometry
+    differently for a batch of 1, 2 or 16: one such 1-ulp difference, 1.9e-6 on a 24.6 cm star
+    position, was seen on the refitted robot). A wrong key would move a star by centimetres."""
     # short, jittery control cycles: episodes time out at different steps, so steps see
     # 0, 1, 2 and more finished envs (every branch of the switch)
     env = FavbotEnv(EnvConfig(max_time_s=20.0, vision_std_s=1.5))
@@ -42,7 +46,11 @@ def test_compacted_resets_match_drawing_for_every_env_bitwise():
         assert other_counts == counts
         for a, b in zip(full, other):
             for x, y in zip(jax.tree_util.tree_leaves(a), jax.tree_util.tree_leaves(b)):
-                np.testing.assert_array_equal(np.asarray(x), np.asarray(y))
+                x, y = np.asarray(x), np.asarray(y)
+                if np.issubdtype(x.dtype, np.floating):
+                    np.testing.assert_allclose(x, y, rtol=1e-5, atol=1e-5)
+                else:
+                    np.testing.assert_array_equal(x, y)
 
 
 def test_finished_envs_get_fresh_scenarios_and_others_keep_theirs():
