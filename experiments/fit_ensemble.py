@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from fit_nominal_robot import TARGETS, check, fit, prepare_start  # noqa: E402
+from fit_nominal_robot import TARGETS, check, fit, prepare_start, relabel  # noqa: E402
 
 from favbot_rl import config  # noqa: E402
 from favbot_rl.analysis import calibrate, fit_robot, paper  # noqa: E402
@@ -94,6 +94,7 @@ def main(argv=None) -> dict:
         targets = draw_targets(base, rng)
         fitted, rep = fit(nominal.replace(name=name), targets, starts=args.starts, steps=args.steps,
                           seed=args.seed + draw, spec=SPEC)
+        fitted = relabel(fitted)        # named as the nominal robot's modes are (response unchanged)
         chk = check(fitted, seeds=(0, 1, 2), trials=CHECK_TRIALS)
         c = chk["continuous"]
         chk["within_caps"] = bool(c["max_v_cm_s"] <= CAP * paper.V_MAX_CM_S

@@ -72,7 +72,7 @@ class PaperFit:
     erratic_factor: float = 2.2     # the sweep's omega spread at 9-11 kHz over that at 5 kHz (the paper: 1.5)
     turns_weight: float = 0.3       # Set 1's turn signs beyond the sampling error of a sweep
     band_weight: float = 0.2        # the unprinted speeds within a factor of 2 of the table's
-    noisy_facts_weight: float = 2.0  # the facts on the noisy mean of the tolerance robots (what a sweep measures)
+    noisy_facts_weight: float = 2.0  # the facts on the noisy mean of the sweep trials (what a sweep measures)
     sweep_trials: int = 16          # trials of the sweep the facts are checked on: its sampling error is std / sqrt(this)
 
 
@@ -179,7 +179,7 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
             return noisy, rate, _fact_hinges(tab, spec), _caps(_speed(tw), tw[:, 2], spec, spec.perturbed_grid_khz)
         noisy, rate, facts_r, caps_r = jax.vmap(robot)(keys)
         pred = jnp.mean(noisy, axis=0)
-        # what a sweep measures: the trial mean over tolerance robots, its speed the mean |v|
+        # what a sweep measures: the mean over its trials (build fixed, setup drawn), its speed the mean |v|
         pred_tab = pred[order]
         noisy_speed = jnp.mean(_speed(noisy), axis=0)[order]
         # the trial-to-trial spread of a sweep's omega: the setup's, plus the kicks' over a
@@ -214,8 +214,8 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
         tab = twists(table, p, d)
         tw = twists(grid, p, d)
         prior = jnp.mean((jnp.log(p.mode_calib) / spec.calib_sigma) ** 2)
-        # the paper's two printed magnitudes as a sweep measures them (the noisy trial mean over
-        # tolerance robots), inside half their stated spread
+        # the paper's two printed magnitudes as a sweep measures them (the noisy mean over its
+        # trials), inside half their stated spread
         printed = (_hinge((jnp.abs(noisy_speed[paper.V_MAX_KHZ - 1] - paper.V_MAX_CM_S) - 0.5 * paper.V_TOL)
                           / (0.5 * paper.V_TOL))
                    + _hinge((jnp.abs(pred_tab[paper.W_MAX_KHZ - 1, 2] - paper.W_MAX_RAD_S) - 0.5 * paper.W_TOL)
