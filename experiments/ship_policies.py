@@ -5,8 +5,9 @@
 
 For each kind and training seed: ``favbot-rl train`` with the kind's config (``KINDS``);
 of the run's last ``--last`` checkpoints, the one kept is the best on 300 validation
-episodes (seed 5000, static scenario): success >= 0.995 (else the highest success), then
-the shortest mission time. It is written with ``control.learned.export_policy`` as
+episodes (seed 5000, static scenario; for the kinds trained over robots, ``ppo-adaptive`` and
+its memoryless baseline ``ppo-randomised-duration``, their own training distribution of robots
+and scenario): success >= 0.995 (else the highest success), then the shortest mission time. It is written with ``control.learned.export_policy`` as
 ``KIND`` (seed 0) or ``KIND-seedS``, with ``info.json`` holding how it was trained and
 chosen, the model version, and a held-out evaluation (1000 episodes, seed 1000) beside
 Set 1 on the same episodes. A run directory that already finished is not retrained.
@@ -24,12 +25,22 @@ from favbot_rl.control.learned import POLICY_ROOT, export_policy, load_policy, p
 
 #: kind -> (description, train config, extra train arguments)
 KINDS = {
+    "ppo-adaptive": ("Recurrent PPO (GRU 64), frequency + duration heads (favbot/FAVbotDuration-v0), trained "
+                     "over robots: resonances x U(0.85, 1.15), glass or Teflon, the build tolerances "
+                     "(configs/train/adaptive_duration.yaml); greedy", "adaptive_duration", []),
+    "ppo-randomised-duration": ("PPO without memory, frequency + duration heads, trained with the same robot "
+                                "randomisation as ppo-adaptive (configs/train/randomised_duration.yaml): "
+                                "the baseline that tells memory from randomisation; greedy",
+                                "randomised_duration", []),
     "ppo-freq": ("PPO, frequency-only head (favbot/FAVbot-v0, fixed 1.0 s actuation), trained on the "
                  "static scenario; greedy", "static_freq_fast", ["--timesteps", "1638400"]),
     "ppo-freq-duration": ("PPO, frequency + duration heads (favbot/FAVbotDuration-v0), trained on the "
                           "static scenario; greedy", "static_duration_fast", []),
 }
 VALIDATION = dict(episodes=300, seed=5000, scenario="static")
+#: kinds validated on their training distribution of robots (the policy's own env and scenario:
+#: shifted resonances, both floors, the tolerances), not on the nominal robot's static scenario
+VALIDATE_ON_TRAINING = ("ppo-adaptive", "ppo-randomised-duration")
 HELD_OUT = dict(episodes=1000, seed=1000, scenario="static")
 
 
@@ -39,15 +50,17 @@ def _brief(m: dict) -> dict:
             "energy_j": m["energy_j"]["mean"], "cycles": m["cycles"]["mean"], "model": m["model"]}
 
 
-def select(run: Path, last: int) -> tuple[Path, list[dict]]:
-    """The run's checkpoint to ship, and every candidate's validation numbers."""
+def select(run: Path, last: int, on_training: bool = False) -> tuple[Path, list[dict]]:
+    """The run's checkpoint to ship, and every candidate's validation numbers (``on_training``:
+    on the run's own training distribution of robots and scenario)."""
     ckpts = sorted((run / "checkpoints").glob("ckpt_*.npz"))[-last:]
     ctrl, _ = policy_controller(ckpts[0])        # one compile: later checkpoints swap params only
     rows = []
     for ck in ckpts:
         c = ctrl._replace(params=load_policy(ck).params, name=f"policy:{ck.stem}")
-        m = evaluate(c, "set1", VALIDATION["episodes"], VALIDATION["seed"], VALIDATION["scenario"],
-                     load_policy(ck).env_cfg)
+        env = load_policy(ck).env_cfg
+        m = evaluate(c, "set1", VALIDATION["episodes"], VALIDATION["seed"],
+                     env.scenario if on_training else VALIDATION["scenario"], env)
         rows.append({"checkpoint": ck.stem, "success": m["success_rate"]["mean"],
                      "mission_time_s": m["mission_time_s"]["mean"]})
         print(f"  {ck.stem}: success {rows[-1]['success']:.3f}, time {rows[-1]['mission_time_s']:.1f} s", flush=True)
@@ -65,7 +78,7 @@ def ship(kind: str, seed: int, runs: Path, last: int) -> dict:
         if cli(train_cmd) != 0:
             raise SystemExit(f"training {run} failed")
         print(f"{kind} seed {seed}: trained in {time.perf_counter() - t0:.0f} s", flush=True)
-    ckpt, candidates = select(run, last)
+    ckpt, candidates = select(run, last, kind in VALIDATE_ON_TRAINING)
     name = kind if seed == 0 else f"{kind}-seed{seed}"
     ctrl, pol = policy_controller(ckpt)
     held = evaluate(ctrl, "set1", HELD_OUT["episodes"], HELD_OUT["seed"], HELD_OUT["scenario"], pol.env_cfg)
@@ -74,7 +87,10 @@ def ship(kind: str, seed: int, runs: Path, last: int) -> dict:
             "trained_with": " ".join(["favbot-rl train --config", config, "--seed", str(seed), "--out RUN", *extra]),
             "checkpoint": ckpt.stem,
             "checkpoint_selection": f"of the last {last} checkpoints, on {VALIDATION['episodes']} validation "
-                                    f"episodes (seed {VALIDATION['seed']}): success >= 0.995 (else the highest), "
+                                    f"episodes (seed {VALIDATION['seed']}"
+                                    + (", the run's training distribution of robots and scenario"
+                                       if kind in VALIDATE_ON_TRAINING else "")
+                                    + "): success >= 0.995 (else the highest), "
                                     "then the shortest mission time",
             "validation": candidates,
             "held_out_evaluation": {

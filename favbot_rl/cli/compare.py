@@ -46,6 +46,9 @@ def register(sub) -> None:
     p.add_argument("--f0-shift", type=float, default=-0.05,
                    help="relative resonance shift of the perturbed robot (default -0.05: 5 %% lower; "
                         "at +3 %% and above the simulated robot no longer moves for any controller)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="sets",
+                   help="override of every row's evaluation (repeatable, as evaluate --set): env.<field>, "
+                        "env.scenario.<field>, robot.<field> (both robots), robot.f0_scale, camera.<field>")
     p.set_defaults(func=run)
 
 
@@ -65,6 +68,11 @@ def run(args) -> int:
     if not -0.5 < args.f0_shift < 0.5:
         raise ValueError(f"--f0-shift must be in (-0.5, 0.5), got {args.f0_shift}")
     scenario = load_scenario(args.scenario)
+    from favbot_rl.analysis.overrides import apply_overrides
+    if args.sets:   # ConfigError (a ValueError) names a bad key and the valid ones: before any work
+        import tempfile
+        with tempfile.TemporaryDirectory() as tmp:
+            apply_overrides(EnvConfig(), scenario, args.sets, tmp)
     policies = args.policy if args.policy is not None else shipped_policies()
     loaded = [policy_controller(p) for p in policies]   # ValueError lists the shipped ones
     from favbot_rl.io import claim_out_dir
@@ -85,7 +93,8 @@ def run(args) -> int:
                  for (_, pol), name in zip(loaded, policies)}
         for key, label, ctrl, tab, env_cfg in entries:
             t0 = time.perf_counter()
-            m = evaluate(ctrl, tab, args.episodes, args.seed, scenario, env_cfg)
+            env_cfg, scen = apply_overrides(env_cfg, scenario, args.sets, args.out / "derived")
+            m = evaluate(ctrl, tab, args.episodes, args.seed, scen, env_cfg)
             dt = time.perf_counter() - t0
             kind, seed = kinds.get(key, (None, None))
             rows.append({"robot": robot_name, "controller": key, "label": label, "wall_s": dt,
@@ -94,9 +103,10 @@ def run(args) -> int:
                   f"{format_ci(m['mission_time_s'], 1)} s  ({dt:.0f} s)", flush=True)
     command = ("favbot-rl compare --out " + str(args.out) + f" --episodes {args.episodes} --seed "
                f"{args.seed} --scenario {args.scenario} --f0-shift {args.f0_shift}"
-               + "".join(f" --policy {p}" for p in (args.policy or [])))
+               + "".join(f" --policy {p}" for p in (args.policy or []))
+               + "".join(f" --set {s}" for s in args.sets))
     meta = {"episodes": args.episodes, "seed": args.seed, "scenario": str(args.scenario),
-            "robots": robots, "f0_shift": args.f0_shift, "policies": policies, "command": command,
+            "robots": robots, "f0_shift": args.f0_shift, "overrides": list(args.sets), "policies": policies, "command": command,
             "wall_s": time.perf_counter() - t_all, "argv": sys.argv[1:],
             "model": rows[0]["metrics"].get("model") if rows else None}
     atomic_write_json(args.out / "results.json", {"meta": meta, "rows": rows,

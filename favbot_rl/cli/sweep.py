@@ -18,6 +18,10 @@ def register(sub) -> None:
     p.add_argument("--noise-free", action="store_true",
                    help="instead: the nominal robot's noise-free response on a fine grid (response.json/csv)")
     p.add_argument("--step-khz", type=float, default=0.01, help="grid step of --noise-free, kHz (default 0.01)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="sets",
+                   help="robot override (repeatable): robot.<field>, robot.f0_scale, robot.f0_shift; "
+                        "e.g. robot.f0_scale=0.9, robot.substrate=teflon (the sweep's robot is written "
+                        "to OUT/robot.yaml)")
     p.set_defaults(func=run)
 
 
@@ -59,17 +63,34 @@ def run_noise_free(cfg, args) -> int:
     return 0
 
 
+def sweep_robot(robot: str, sets):
+    """The robot a sweep drives: ``robot`` with ``robot.*`` overrides (``analysis.overrides``);
+    any other root is refused, naming it (a sweep has no env, scenario or camera)."""
+    from favbot_rl.analysis.overrides import derived_robot, parse_sets, split_overrides
+    from favbot_rl.config import ConfigError
+    from favbot_rl.physics.params import load_robot
+
+    nested = split_overrides(parse_sets(sets))
+    other = sorted(k for k in parse_sets(sets) if not k.startswith("robot."))
+    if other:
+        raise ConfigError(f"sweep --set takes robot.* keys only (robot.<field>, robot.f0_scale, "
+                          f"robot.f0_shift); got {other}: a sweep has no env, scenario or camera")
+    return derived_robot(robot, nested["robot"]) if nested["robot"] else load_robot(robot)
+
+
 def run(args) -> int:
     from favbot_rl.analysis.characterise import run_sweep
-    from favbot_rl.physics.params import load_robot
 
     if args.trials < 1:
         raise ValueError(f"--trials must be >= 1, got {args.trials}")
-    cfg = load_robot(args.robot)
+    cfg = sweep_robot(args.robot, args.sets)   # bad keys / values refused before the folder is claimed
     if args.noise_free and not 0.0 < args.step_khz <= 1.0:
         raise ValueError(f"--step-khz must be in (0, 1] kHz, got {args.step_khz!r}")
     from favbot_rl.io import claim_out_dir
     claim_out_dir(args.out, "sweep")
+    if args.sets:
+        from favbot_rl.config import save
+        save(cfg, args.out / "robot.yaml")
     if args.noise_free:
         return run_noise_free(cfg, args)
     t0 = time.perf_counter()

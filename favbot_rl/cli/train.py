@@ -53,6 +53,10 @@ def register(sub) -> None:
                    help="train config name in configs/train/ or a YAML path (default: per env)")
     p.add_argument("--resume", type=Path, default=None, metavar="DIR",
                    help="continue the run in DIR from its latest checkpoint (its saved config)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="sets",
+                   help="override of the training env (repeatable, ppo-jax; as evaluate --set): env.<field>, "
+                        "env.scenario.<field>, robot.<field>, robot.f0_scale, camera.<field>; kept in "
+                        "config.yaml (sets), so a resumed run keeps them")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--no-tensorboard", action="store_true", help="no TensorBoard event files")
     p.set_defaults(func=run)
@@ -89,6 +93,9 @@ def resolve(args):
         out = args.resume
         if args.out is not None and args.out.resolve() != out.resolve():
             raise ValueError(f"--out {args.out} differs from --resume {out}; give only --resume")
+        if args.sets:
+            raise ValueError(f"--set {args.sets[0]} with --resume: a resumed run keeps its saved "
+                             "config.yaml (its sets)")
         if not (out / "config.yaml").exists() or not list((out / "checkpoints").glob("ckpt_*.npz")):
             raise ValueError(f"--resume {out}: no run there (needs config.yaml and checkpoints/ckpt_*.npz)")
         if args.config is not None:
@@ -111,7 +118,10 @@ def resolve(args):
     name = args.config or DEFAULT_CONFIGS[env_id or PPOConfig.env_id]
     if env_id is not None:
         overrides["env_id"] = env_id
-    return load_ppo_config(name, **overrides), args.out, False
+    cfg = load_ppo_config(name, **overrides)
+    if args.sets:
+        cfg = cfg.replace(sets=tuple(cfg.sets) + tuple(args.sets))   # keys checked by PPOConfig
+    return cfg, args.out, False
 
 
 def resolve_sb3(args):
@@ -120,6 +130,9 @@ def resolve_sb3(args):
     from favbot_rl.envs.registration import ENV_CONFIGS
 
     overrides = _common_overrides(args, ENV_CONFIGS)
+    if getattr(args, "sets", None):
+        raise ValueError(f"--set is for --algo ppo-jax, not {args.algo!r} (an SB3 run takes its env "
+                         "from the env id and its config)")
     if args.resume is not None:
         out = args.resume
         if args.out is not None and args.out.resolve() != out.resolve():
@@ -195,8 +208,11 @@ def run(args) -> int:
     from favbot_rl.config import save
 
     cfg, out, resume = resolve(args)
-    env_cfg = resolve_env_config(cfg)
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:   # a bad override value is refused before the folder is claimed
+        resolve_env_config(cfg, tmp)
     claim(out, resume)
+    env_cfg = resolve_env_config(cfg, out / "derived")
     save(cfg, out / "config.yaml")
     save(env_cfg, out / "env_config.yaml")
     writer = None

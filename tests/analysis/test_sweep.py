@@ -103,3 +103,31 @@ def test_same_seed_same_sweep():
     a = run_sweep(cfg, trials=2, seed=5)["metrics"]
     b = run_sweep(cfg, trials=2, seed=5)["metrics"]
     np.testing.assert_array_equal(a, b)
+
+
+def test_sweep_cli_set_shifts_the_swept_robot(tmp_path):
+    """``sweep --set robot.f0_scale=0.9`` drives the shifted robot (every resonance x 0.9):
+    its fastest frequency moves down from the nominal 9 kHz, and the robot it swept is saved."""
+    from favbot_rl.cli import main
+    peaks = {}
+    for name, sets in (("nominal", []), ("shifted", ["--set", "robot.f0_scale=0.9"])):
+        out = tmp_path / name
+        assert main(["sweep", "--noise-free", "--step-khz", "0.5", "--no-plots", "--out", str(out), *sets]) == 0
+        rec = json.loads((out / "response.json").read_text())["records"]
+        peaks[name] = max(rec, key=lambda r: r["v"])["freq_khz"]
+    assert peaks["nominal"] == pytest.approx(9.0, abs=0.5)
+    assert peaks["shifted"] == pytest.approx(0.9 * peaks["nominal"], abs=0.5)
+    saved = load_robot(str(tmp_path / "shifted" / "robot.yaml"))
+    nominal = load_robot("favbot")
+    assert [m.calib for m in saved.modes] == pytest.approx([0.9 * m.calib for m in nominal.modes])
+    assert not (tmp_path / "nominal" / "robot.yaml").exists()
+
+
+@pytest.mark.parametrize("bad, names", [("env.max_time_s=30", "robot.* keys only"),
+                                        ("robot.colour=red", "RobotConfig field"),
+                                        ("robot.f0_scale=fast", "f0_scale")])
+def test_sweep_cli_set_refuses_bad_keys(tmp_path, capsys, bad, names):
+    from favbot_rl.cli import main
+    assert main(["sweep", "--out", str(tmp_path / "o"), "--set", bad]) == 2
+    assert names in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()      # refused before the folder is claimed
