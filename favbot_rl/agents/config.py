@@ -42,6 +42,7 @@ class PPOConfig:
     hidden: int = 64                     # dense features of the torso
     recurrent: bool = False              # a GRU between torso and heads (networks.RecurrentActorCritic), truncated BPTT over each rollout
     gru_size: int = 64                   # recurrent: the GRU's state size (floats carried from cycle to cycle)
+    gru_prev_action: bool = False        # recurrent: the GRU also reads the previous action (one-hot; RL^2's input)
     updates_per_chunk: int = 10          # PPO updates per jitted chunk (one host sync, log, checkpoint)
     checkpoint_every: int = 1            # chunks between checkpoints (0: only at the end)
     keep_checkpoints: int = 2            # most recent checkpoints kept on disk
@@ -49,6 +50,8 @@ class PPOConfig:
     def __post_init__(self):
         if self.env_id not in ENV_CONFIGS:
             raise ConfigError(f"env_id {self.env_id!r} is not one of {sorted(ENV_CONFIGS)}")
+        if self.gru_prev_action and not self.recurrent:
+            raise ConfigError("ppo.gru_prev_action needs recurrent: true (it is an input of the GRU)")
         if self.sets:   # keys checked here (a ConfigError names the bad key and the valid ones)
             from favbot_rl.analysis.overrides import parse_sets, split_overrides
             split_overrides(parse_sets(self.sets))

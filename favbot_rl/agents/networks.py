@@ -128,7 +128,13 @@ class RecurrentActorCritic(nn.Module):
     of many control cycles, more than a short frame stack holds. The GRU reads each frame
     once and carries a ``gru_size``-float summary from cycle to cycle.
 
-    ``reset[t]`` true zeroes the state before step t (an episode starts there). The GRU is
+    ``reset[t]`` true zeroes the state before step t (an episode starts there).
+
+    With ``prev_action`` the GRU also reads the previous step's action (``prev_action (T, N,
+    n_components)`` int32, one-hot per head, -1 (all zeros) at an episode's first step), added
+    to the input projection through ``gru_a`` (no bias): the input of RL^2-style adaptive agents.
+    Without it a sampled action is unknown to the memory, so a probe whose effect appears
+    cycles later (the star entering the view) cannot be credited to the frequency that made it. The GRU is
     written out (``gru_step``: torch's equations, fused gate matrices ``gru_x`` ``(hidden, 3H)``
     and ``gru_h`` ``(H, 3H)``) so that the input projection runs on the whole sequence in
     one matmul and only ``h @ gru_h`` is left inside the time loop; the C export
@@ -139,11 +145,17 @@ class RecurrentActorCritic(nn.Module):
     hidden: int = 64
     torso: str = "cnn"
     gru_size: int = 64
+    prev_action: bool = False
 
     @nn.compact
-    def __call__(self, obs, h, reset):
+    def __call__(self, obs, h, reset, prev_action=None):
         x = _features(obs, self.channels, self.hidden, self.torso)
         xg = nn.Dense(3 * self.gru_size, name="gru_x")(x)
+        if self.prev_action:
+            if prev_action is None:
+                raise ValueError("RecurrentActorCritic(prev_action=True) needs prev_action (T, N, n_components)")
+            xg = xg + nn.Dense(3 * self.gru_size, use_bias=False, name="gru_a")(
+                prev_action_one_hot(prev_action, self.action_nvec))
         kernel_h, bias_h = _GRUHidden(self.gru_size, name="gru_h")()
 
         def step(h, inp):
@@ -154,6 +166,13 @@ class RecurrentActorCritic(nn.Module):
         h_last, hs = jax.lax.scan(step, h, (xg, reset.astype(bool)))
         logits, value = _heads(hs, self.action_nvec)
         return logits, value, h_last
+
+
+def prev_action_one_hot(prev_action, action_nvec: tuple[int, ...]) -> jnp.ndarray:
+    """``(..., n_components)`` int32 -> ``(..., sum(action_nvec))`` float32: one-hot per head,
+    all zeros for -1 (no previous action: an episode's first step)."""
+    return jnp.concatenate([jax.nn.one_hot(prev_action[..., i], n, dtype=jnp.float32)
+                            for i, n in enumerate(action_nvec)], axis=-1)
 
 
 def torso_for(observation: str) -> str:
@@ -167,5 +186,6 @@ def make_network(cfg, env_cfg) -> ActorCritic | RecurrentActorCritic:
     kw = dict(action_nvec=ACTION_NVEC[env_cfg.action_mode], channels=tuple(cfg.channels),
               hidden=cfg.hidden, torso=torso_for(env_cfg.observation))
     if getattr(cfg, "recurrent", False):
-        return RecurrentActorCritic(**kw, gru_size=cfg.gru_size)
+        return RecurrentActorCritic(**kw, gru_size=cfg.gru_size,
+                                    prev_action=bool(getattr(cfg, "gru_prev_action", False)))
     return ActorCritic(**kw)

@@ -57,6 +57,8 @@ class RunnerState(NamedTuple):
     update: jnp.ndarray    # () int32 PPO updates done so far
     hidden: Any = None     # recurrent: (num_envs, gru_size) GRU state the next step starts from
                            # (zeros at an episode's start); None (no leaves) when memoryless
+    prev_action: Any = None  # gru_prev_action: int32 (num_envs, n_components) the previous step's
+                             # action (-1 at an episode's start); None (no leaves) otherwise
 
 
 class Transition(NamedTuple):
@@ -71,12 +73,15 @@ class Transition(NamedTuple):
     episode: dict            # (N,) stats of the episode that ended here (read where done)
     hidden: Any = None       # recurrent: (N, gru_size) GRU state the step started from (zeros at an
                              # episode's first step); None when memoryless
+    prev_action: Any = None  # gru_prev_action: int32 (N, n_components) the GRU's action input at this
+                             # step (the previous step's action, -1 at an episode's first); else None
 
 
 class Trainer(NamedTuple):
     """The jittable pieces of a run (``make_trainer``)."""
     init: Callable           # key -> RunnerState
-    rollout: Callable        # RunnerState -> (env_state, hidden, Transition (num_steps, num_envs)):
+    rollout: Callable        # RunnerState -> (env_state, hidden, Transition (num_steps, num_envs)) (hidden:
+                             # (GRU state, previous action) with gru_prev_action):
                              # the rollout of one update, under the runner's params and key
     update: Callable         # RunnerState -> (RunnerState, metrics): one PPO update
     run_chunk: Callable      # (RunnerState, limit) -> (RunnerState, metrics (updates_per_chunk,));
@@ -110,15 +115,17 @@ def make_optimiser(cfg: PPOConfig) -> optax.GradientTransformation:
     return optax.chain(optax.clip_by_global_norm(cfg.max_grad_norm), optax.adam(lr, eps=1e-5))
 
 
-def policy_step(network, params, obs, hidden):
+def policy_step(network, params, obs, hidden, prev_action=None):
     """``(logits, value, hidden')`` of one step on a batch ``obs (N, ...)``: the memoryless
     ``ActorCritic`` (``hidden`` None, returned as is) or the ``RecurrentActorCritic`` from
-    ``hidden (N, H)`` (already zero where an episode starts)."""
+    ``hidden (N, H)`` (already zero where an episode starts) and, if it reads it, the previous
+    action ``prev_action (N, n_components)`` (-1 where an episode starts)."""
     if hidden is None:
         logits, value = network.apply(params, obs)
         return logits, value, None
     reset = jnp.zeros((1, obs.shape[0]), bool)
-    logits, value, hidden = network.apply(params, obs[None], hidden, reset)
+    prev = None if prev_action is None else prev_action[None]
+    logits, value, hidden = network.apply(params, obs[None], hidden, reset, prev)
     return tuple(lg[0] for lg in logits), value[0], hidden
 
 
@@ -136,18 +143,21 @@ def make_trainer(cfg: PPOConfig, env_cfg: EnvConfig, generator=None) -> Trainer:
     network = make_network(cfg, env_cfg)
     tx = make_optimiser(cfg)
     recurrent = cfg.recurrent
+    reads_prev = recurrent and cfg.gru_prev_action
 
     def init(key: jax.Array) -> RunnerState:
         # INIT NETWORK, OPTIMISER AND ENV (and the GRU states: zeros, every env starts an episode)
         k_params, k_env, k_run = jax.random.split(key, 3)
         env_state = env.reset(k_env)
+        prev = jnp.full((cfg.num_envs, len(nvec)), -1, jnp.int32) if reads_prev else None
         if recurrent:
             hidden = jnp.zeros((cfg.num_envs, cfg.gru_size), jnp.float32)
-            params = network.init(k_params, env_state.obs[None, :1], hidden[:1], jnp.zeros((1, 1), bool))
+            params = network.init(k_params, env_state.obs[None, :1], hidden[:1], jnp.zeros((1, 1), bool),
+                                  None if prev is None else prev[None, :1])
         else:
             hidden, params = None, network.init(k_params, env_state.obs[:1])
         return RunnerState(params=params, opt_state=tx.init(params), env_state=env_state,
-                           key=k_run, update=jnp.int32(0), hidden=hidden)
+                           key=k_run, update=jnp.int32(0), hidden=hidden, prev_action=prev)
 
     def rollout(runner: RunnerState, k_roll=None):
         # COLLECT TRAJECTORIES (the GRU state zeroed after each done step)
@@ -155,10 +165,10 @@ def make_trainer(cfg: PPOConfig, env_cfg: EnvConfig, generator=None) -> Trainer:
             k_roll = jax.random.split(runner.key, 3)[1]   # the update's own rollout key
 
         def env_step(carry, _):
-            env_state, hidden, key = carry
+            env_state, hidden, prev, key = carry
             key, k_act = jax.random.split(key)
             h_in = hidden
-            logits, value, hidden = policy_step(network, runner.params, env_state.obs, hidden)
+            logits, value, hidden = policy_step(network, runner.params, env_state.obs, hidden, prev)
             action = losses.multi_sample(k_act, logits)
             log_prob = losses.multi_log_prob(logits, action)
             nxt = env.step(env_state, _env_action(action, nvec))
@@ -166,19 +176,22 @@ def make_trainer(cfg: PPOConfig, env_cfg: EnvConfig, generator=None) -> Trainer:
                 hidden = jnp.where((nxt.done > 0)[:, None], 0.0, hidden)
             tr = Transition(obs=env_state.obs, action=action, log_prob=log_prob, value=value,
                             reward=nxt.reward, done=nxt.done, truncated=nxt.info["truncation"],
-                            episode=_episode_stats(nxt), hidden=h_in)
-            return (nxt, hidden, key), tr
+                            episode=_episode_stats(nxt), hidden=h_in, prev_action=prev)
+            if prev is not None:   # the next step reads this action, or none after an episode's end
+                prev = jnp.where((nxt.done > 0)[:, None], -1, action)
+            return (nxt, hidden, prev, key), tr
 
-        (env_state, hidden, _), traj = jax.lax.scan(env_step, (runner.env_state, runner.hidden, k_roll),
-                                                    None, cfg.num_steps)
-        return env_state, hidden, traj
+        (env_state, hidden, prev, _), traj = jax.lax.scan(
+            env_step, (runner.env_state, runner.hidden, runner.prev_action, k_roll), None, cfg.num_steps)
+        return env_state, (hidden, prev) if reads_prev else hidden, traj
 
     def update(runner: RunnerState, _=None):
         key, k_roll, k_perm = jax.random.split(runner.key, 3)
         env_state, hidden, traj = rollout(runner, k_roll)
+        hidden, prev = hidden if reads_prev else (hidden, None)
 
         # CALCULATE ADVANTAGE
-        _, last_value, _ = policy_step(network, runner.params, env_state.obs, hidden)
+        _, last_value, _ = policy_step(network, runner.params, env_state.obs, hidden, prev)
         terminated = traj.done * (1.0 - traj.truncated)
         next_vals = losses.next_values(traj.value, last_value, traj.truncated)
         advantages, targets = losses.gae(traj.reward, traj.value, next_vals, terminated, traj.done,
@@ -188,14 +201,15 @@ def make_trainer(cfg: PPOConfig, env_cfg: EnvConfig, generator=None) -> Trainer:
         # each minibatch whole (T, envs) sequences with their starting GRU states)
         batch = (traj.obs, traj.action, traj.log_prob, traj.value, advantages, targets)
         if recurrent:
-            batch = batch + (episode_starts(traj.done),)
+            batch = batch + (episode_starts(traj.done),) + ((traj.prev_action,) if reads_prev else ())
         else:
             batch = jax.tree_util.tree_map(lambda x: x.reshape((cfg.batch_size,) + x.shape[2:]), batch)
 
         def loss_fn(params, mb):
             if recurrent:
-                (obs, action, old_log_prob, old_value, adv, tgt, starts), h0 = mb
-                logits, value, _ = network.apply(params, obs, h0, starts)
+                seq, h0 = mb
+                obs, action, old_log_prob, old_value, adv, tgt, starts = seq[:7]
+                logits, value, _ = network.apply(params, obs, h0, starts, seq[7] if reads_prev else None)
             else:
                 obs, action, old_log_prob, old_value, adv, tgt = mb
                 logits, value = network.apply(params, obs)
@@ -238,7 +252,7 @@ def make_trainer(cfg: PPOConfig, env_cfg: EnvConfig, generator=None) -> Trainer:
         metrics["rollout/advantage"] = advantages.mean()
         metrics["rollout/action0"] = traj.action[..., 0].astype(jnp.float32).mean()
         new = RunnerState(params=params, opt_state=opt_state, env_state=env_state, key=key,
-                          update=runner.update + 1, hidden=hidden)
+                          update=runner.update + 1, hidden=hidden, prev_action=prev)
         return new, metrics
 
     def run_chunk(runner: RunnerState, limit):

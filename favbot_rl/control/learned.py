@@ -35,7 +35,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from favbot_rl.actuation import N_DURATION, encode_setting
+from favbot_rl.actuation import ACTION_NVEC, N_DURATION, encode_setting
 from favbot_rl.agents import checkpoint, ppo
 from favbot_rl.agents.config import load_ppo_config, resolve_env_config
 from favbot_rl.agents.networks import make_network
@@ -71,8 +71,9 @@ def _params_template(network, cfg, env_cfg):
     """The abstract params (shapes) of a policy's network."""
     obs = _obs_template(env_cfg)
     if getattr(cfg, "recurrent", False):
+        prev = jnp.full((1, 1, len(network.action_nvec)), -1, jnp.int32) if network.prev_action else None
         return jax.eval_shape(network.init, jax.random.PRNGKey(0), obs[None],
-                              jnp.zeros((1, cfg.gru_size), jnp.float32), jnp.zeros((1, 1), bool))
+                              jnp.zeros((1, cfg.gru_size), jnp.float32), jnp.zeros((1, 1), bool), prev)
     return jax.eval_shape(network.init, jax.random.PRNGKey(0), obs)
 
 
@@ -144,28 +145,34 @@ def greedy_env_action(network, env_cfg):
 
 
 def greedy_recurrent_env_action(network, env_cfg):
-    """``act(params, obs (N, *obs_shape), hidden (N, H)) -> (int32 (N, 2), hidden')``: one
-    greedy step of a ``RecurrentActorCritic`` (``hidden`` zeros at an episode's start); the
-    action as ``greedy_env_action``'s."""
-    decode = _greedy_decoder(env_cfg)
+    """``act(params, obs (N, *obs_shape), hidden) -> (int32 (N, 2), hidden')``: one greedy step
+    of a ``RecurrentActorCritic``; ``hidden`` is its GRU state ``(N, H)`` (zeros at an episode's
+    start) or, for a network that reads the previous action, ``(GRU state, previous action
+    (N, n_components) int32, -1 at an episode's start)``. The action as ``greedy_env_action``'s."""
+    decode = _greedy_decoder(env_cfg, raw=True)
 
     def act(params, obs, hidden):
         reset = jnp.zeros((1, obs.shape[0]), bool)
+        if network.prev_action:
+            h, prev = hidden
+            logits, _, h = network.apply(params, obs[None], h, reset, prev[None])
+            env_action, raw = decode(tuple(lg[0] for lg in logits))
+            return env_action, (h, raw)
         logits, _, hidden = network.apply(params, obs[None], hidden, reset)
-        return decode(tuple(lg[0] for lg in logits)), hidden
+        return decode(tuple(lg[0] for lg in logits))[0], hidden
     return act
 
 
-def _greedy_decoder(env_cfg):
-    """``decode(logits per head) -> int32 (..., 2)``: the greedy duration-mode action."""
+def _greedy_decoder(env_cfg, raw: bool = False):
+    """``decode(logits per head) -> int32 (..., 2)``: the greedy duration-mode action (``raw``:
+    ``(that, the per-head argmax (..., n_components))``, the network's own action)."""
     mode = env_cfg.action_mode
     if mode == "modes":
         settings = jnp.asarray(mode_actions(env_cfg.modes_table))        # (4, 2), Mode order
     elif mode == "frequency":   # the fixed duration as its duration index (validated)
         j_fixed = int(encode_setting(1, env_cfg.duration_s)[1])
 
-    def decode(logits):
-        a = [jnp.argmax(lg, axis=-1).astype(jnp.int32) for lg in logits]
+    def env_action(a):
         if mode == "modes":
             return settings[a[0]]
         if mode == "duration":
@@ -175,6 +182,10 @@ def _greedy_decoder(env_cfg):
         else:
             k, j = a[0], jnp.full_like(a[0], j_fixed)
         return jnp.stack([k, j], axis=-1)
+
+    def decode(logits):
+        a = [jnp.argmax(lg, axis=-1).astype(jnp.int32) for lg in logits]
+        return (env_action(a), jnp.stack(a, axis=-1)) if raw else env_action(a)
     return decode
 
 
@@ -191,8 +202,11 @@ def policy_controller(name_or_path: str | Path):
         def controller_act(env, state, params, key, memory):
             return step(params, state.obs, memory)
 
+        n_heads = len(ACTION_NVEC[pol.env_cfg.action_mode])
+
         def init_memory(n):
-            return jnp.zeros((n, size), jnp.float32)
+            h = jnp.zeros((n, size), jnp.float32)
+            return (h, jnp.full((n, n_heads), -1, jnp.int32)) if network.prev_action else h
     else:
         act = greedy_env_action(network, pol.env_cfg)
 

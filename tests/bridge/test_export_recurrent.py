@@ -1,6 +1,7 @@
 """Recurrent policy export: the C header's GRU state evolves over a sequence of frames as the
 JAX ``RecurrentActorCritic``'s does (float32 path to 1e-4, the int8 path as its numpy mirror),
-``_reset`` zeroes it, and the footprint counts the GRU against the nRF52840."""
+``_reset`` zeroes it, and the footprint counts the GRU against the nRF52840; with and without
+the previous-action input (``gru_prev_action``: the header keeps the last greedy action)."""
 
 import shutil
 import subprocess
@@ -45,14 +46,16 @@ int main(int argc, char **argv) {   /* records: reset flag + frame; out per reco
 """
 
 
-@pytest.fixture(scope="module")
-def policy():
-    """A random recurrent frequency+duration policy (GRU of 12; no such policy is shipped),
-    its export (calibrated on rendered frames) and a test sequence of rendered frames."""
+@pytest.fixture(scope="module", params=[False, True], ids=["gru", "gru+prev-action"])
+def policy(request):
+    """A random recurrent frequency+duration policy (GRU of 12), its export (calibrated on
+    rendered frames) and a test sequence of rendered frames."""
     env_cfg = EnvConfig(action_mode="duration")
-    net = RecurrentActorCritic(action_nvec=(100, 50), channels=(4, 6), hidden=16, gru_size=12)
+    net = RecurrentActorCritic(action_nvec=(100, 50), channels=(4, 6), hidden=16, gru_size=12,
+                               prev_action=request.param)
     shapes = jax.eval_shape(net.init, jax.random.PRNGKey(0), jnp.zeros((1, 1, 30, 40), jnp.uint8),
-                            jnp.zeros((1, 12)), jnp.zeros((1, 1), bool))
+                            jnp.zeros((1, 12)), jnp.zeros((1, 1), bool),
+                            jnp.full((1, 1, 2), -1, jnp.int32) if request.param else None)
     rng = np.random.default_rng(5)                        # He-like scales, no near-ties
     params = jax.tree_util.tree_map(lambda a: (rng.normal(size=a.shape) * (2 / a.shape[0]) ** 0.5
                                                ).astype(np.float32), shapes)
@@ -64,9 +67,18 @@ def policy():
 
 
 def jax_logits(net, params, frames, resets):
-    logits, _, _ = net.apply(params, jnp.asarray(frames)[:, None], jnp.zeros((1, net.gru_size)),
-                             jnp.asarray(resets)[:, None])
-    return np.concatenate([np.asarray(lg[:, 0]) for lg in logits], axis=-1)
+    if not net.prev_action:
+        logits, _, _ = net.apply(params, jnp.asarray(frames)[:, None], jnp.zeros((1, net.gru_size)),
+                                 jnp.asarray(resets)[:, None])
+        return np.concatenate([np.asarray(lg[:, 0]) for lg in logits], axis=-1)
+    h, prev, out = jnp.zeros((1, net.gru_size)), np.full(2, -1), []   # step by step: greedy feedback
+    for frame, reset in zip(frames, resets):
+        prev = np.full(2, -1) if reset else prev
+        logits, _, h = net.apply(params, jnp.asarray(frame)[None, None], h, jnp.asarray([[reset]]),
+                                 jnp.asarray(prev, jnp.int32)[None, None])
+        out.append(np.concatenate([np.asarray(lg[0, 0]) for lg in logits]))
+        prev = greedy(out[-1][None])[0]
+    return np.asarray(out)
 
 
 def greedy(logits):
@@ -81,6 +93,7 @@ def test_recurrent_c_matches_jax_over_a_sequence(tmp_path, policy):
     # the state matters: each frame from a zero state is another answer (the checks can fail)
     assert np.abs(jax_logits(net, pol.params, frames, np.ones(T, bool)) - ref).max() > 1e-2
     assert "favbot_policy_state[12]" in ex.header and "favbot_policy_reset(void)" in ex.header
+    assert ("favbot_policy_prev[2]" in ex.header) == net.prev_action
 
     (tmp_path / "favbot_policy.h").write_text(ex.header)
     (tmp_path / "main.c").write_text(DRIVER)
@@ -109,6 +122,8 @@ def test_recurrent_footprint_counts_the_gru(policy):
     _, _, ex, _ = policy
     fp = X.footprint(ex.header, 150)
     gru_weights = 4 * (36 * 12 + 36 + 150 * 12 + 150)          # gru_h and the heads, float32
+    if "gru_a.weight" in ex.gru:
+        gru_weights += 4 * 36 * 150                             # the previous-action columns
     assert fp["gru_size"] == 12
     for path in ("f32", "q8"):
         assert fp[path]["weights_bytes"] >= gru_weights

@@ -15,7 +15,11 @@
 # early updates get a reward signal. (A curriculum would also need a schedule the trainer
 # lacks: scenario numbers are fixed per env at init.)
 # Memory: a GRU of 64 between torso and heads (agents.networks.RecurrentActorCritic, why a GRU:
-# its docstring), truncated BPTT over each 32-step rollout; minibatches are 8 whole envs.
+# its docstring), truncated BPTT over each 32-step rollout; minibatches are 8 whole envs. The GRU
+# also reads the previous action (gru_prev_action, RL^2's input): without it the memory cannot
+# tell which sampled frequency made the star enter the view. Measured on seed 0 without it
+# (runs/adaptive, 600 updates): 0.22 training success over the last 10 updates, against 0.28
+# for the memoryless baseline with the same randomisation (randomised_duration.yaml).
 # Baseline with the same randomisation and no memory: configs/train/randomised_duration.yaml.
 # Shaping and PPO numbers as configs/train/static_duration_fast.yaml, more updates.
 env_id: favbot/FAVbotDuration-v0
@@ -48,6 +52,7 @@ channels: [8, 16]         # conv 8@4x4 stride 2, conv 16@3x3 stride 2
 hidden: 64
 recurrent: true           # GRU between torso and heads
 gru_size: 64              # floats of memory carried from cycle to cycle
+gru_prev_action: true     # the GRU also reads the previous (frequency, duration) action, one-hot
 updates_per_chunk: 10     # one jitted chunk = 10 updates = 81,920 env steps
 checkpoint_every: 1       # chunks
 keep_checkpoints: 60      # all of them: pick the best by a held-out evaluation

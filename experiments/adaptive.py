@@ -1,0 +1,191 @@
+"""Issue 14: what adaptation to an unknown robot is worth, on held-out robots.
+
+    JAX_PLATFORMS=cpu python experiments/adaptive.py --out experiments/results/adaptive
+        [--episodes 1000] [--seed 1000] [--trials 16]
+        [--adaptive NAME|RUN ...] [--memoryless NAME|RUN ...] [--nominal NAME|RUN ...]
+
+Held-out robots (``ROBOTS``): every resonance x0.90 and x1.10 on glass, and the nominal robot on
+Teflon, with the nominal robot for reference. The adaptive kinds were trained on resonance scales
+drawn from U(0.85, 1.15) and on glass or Teflon (``configs/train/adaptive_duration.yaml``): the
+scales 0.90 and 1.10 are inside that range but a draw hits them exactly with probability 0, and
+every episode here is a new seed (the static scenario, seed ``--seed``). Teflon is a training
+floor; its held-out robot is the nominal build.
+
+Rows on each robot, same episodes (``analysis.benchmark``):
+
+* ``set1`` (the paper's table) and ``tuned`` (the nominal robot's tuned table): no adaptation;
+* ``own-sweep``: the table ``make-table``'s rule picks from that robot's own sweep
+  (``favbot-rl sweep --set ...``, ``--trials`` trials per frequency, seed 77): the paper's manual
+  procedure. Its cost in robot time, 100 frequencies x trials x 6.67 s of driving, is reported
+  beside the mission times;
+* learned kinds, each its policies (one per training seed): ``--adaptive`` (memory, trained over
+  robots), ``--memoryless`` (no memory, the same randomisation: is it memory or randomisation
+  that helps?) and ``--nominal`` (the best kind trained on the nominal robot only).
+
+Writes ``tables/<robot>.yaml`` and ``sweeps/<robot>/`` (the own-sweep tables and the sweeps they
+came from), ``<robot>/leaderboard.*`` (``favbot-rl benchmark``'s files, one test set each),
+``results.json`` and ``results.md`` (the rows and the issue's checks: success >= 0.95 on the
+shifted robots and Teflon, mission time within 1.3x that of the own-sweep table, and on the
+nominal robot mission time within 15 % of the best non-adaptive learned kind, success no lower).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from favbot_rl.analysis.benchmark import (BenchmarkConfig, ControllerSpec, LearnedSpec, TestSet,
+                                          run_benchmark)
+from favbot_rl.analysis.characterise import SweepSettings
+
+#: held-out robot -> its ``KEY=VALUE`` overrides of the static task
+ROBOTS = {"nominal": (), "f0_-10": ("robot.f0_scale=0.90",), "f0_+10": ("robot.f0_scale=1.10",),
+          "teflon": ("robot.substrate=teflon",)}
+SWEEP_SEED = 77
+
+
+def own_sweep_table(name: str, sets: tuple[str, ...], out: Path, trials: int) -> Path:
+    """The robot's own sweep (``favbot-rl sweep --set``) and the table ``make-table`` makes of it."""
+    from favbot_rl.cli import main as cli
+
+    sweep_dir, table = out / "sweeps" / name, out / "tables" / f"{name}.yaml"
+    if not (sweep_dir / "sweep.json").exists():
+        argv = ["sweep", "--out", str(sweep_dir), "--trials", str(trials), "--seed", str(SWEEP_SEED), "--no-plots"]
+        for s in sets:
+            argv += ["--set", s]
+        if cli(argv) != 0:
+            raise SystemExit(f"sweep of {name} failed")
+    if not table.exists():
+        if cli(["make-table", "--sweep", str(sweep_dir / "sweep.json"), "--out", str(table)]) != 0:
+            raise SystemExit(f"make-table for {name} failed")
+    return table
+
+
+def _row(rows: list[dict], controller: str) -> dict | None:
+    return next((r for r in rows if r["controller"] == controller), None)
+
+
+def checks(results: dict, adaptive: str, nominal_kind: str | None) -> list[dict]:
+    """The issue's must-shows, each with the numbers it compares."""
+    out = []
+    for robot in ("f0_-10", "f0_+10", "teflon"):
+        rows = results[robot]["rows"]
+        a, own = _row(rows, adaptive), _row(rows, "own-sweep")
+        if a is None:
+            continue
+        out.append({"robot": robot, "check": "success >= 0.95", "value": a["success"]["mean"],
+                    "ci95": a["success"]["ci95"], "passed": a["success"]["mean"] >= 0.95})
+        t, t_own = a["mission_time_s"]["mean"], own["mission_time_s"]["mean"] if own else None
+        ratio = t / t_own if t is not None and t_own else None
+        out.append({"robot": robot, "check": "mission time <= 1.3 x own-sweep table's", "value": ratio,
+                    "times_s": [t, t_own], "passed": ratio is not None and ratio <= 1.3})
+    rows = results["nominal"]["rows"]
+    a, n = _row(rows, adaptive), _row(rows, nominal_kind) if nominal_kind else None
+    if a is not None and n is not None:
+        t, tn = a["mission_time_s"]["mean"], n["mission_time_s"]["mean"]
+        ratio = t / tn if t is not None and tn else None
+        out.append({"robot": "nominal", "check": f"mission time <= 1.15 x {nominal_kind}'s", "value": ratio,
+                    "times_s": [t, tn], "passed": ratio is not None and ratio <= 1.15})
+        hi = a["success"]["ci95"][1] if a["success"]["ci95"][1] is not None else a["success"]["mean"]
+        lo = n["success"]["ci95"][0] if n["success"]["ci95"][0] is not None else n["success"]["mean"]
+        out.append({"robot": "nominal", "check": f"success no lower than {nominal_kind}'s (CIs overlap)",
+                    "value": [a["success"]["mean"], n["success"]["mean"]], "passed": hi >= lo})
+    return out
+
+
+def _fmt(stat: dict, digits: int) -> str:
+    if stat["mean"] is None:
+        return "n/a"
+    lo, hi = stat["ci95"]
+    return f"{stat['mean']:.{digits}f}" + ("" if lo is None else f" [{lo:.{digits}f}, {hi:.{digits}f}]")
+
+
+def markdown(results: dict, meta: dict, check_rows: list[dict]) -> str:
+    lines = [f"# Adaptation on held-out robots: {meta['episodes']} episodes per row, seed {meta['seed']}", "",
+             f"Model `{meta['model']}`. Static scenario. Success with a Wilson 95 % CI (learned kinds: mean "
+             "over training seeds, Student-t 95 % CI across seeds); mission time over successes; time with "
+             "failures counted at the 300 s limit. `own-sweep`: the table make-table makes from the robot's "
+             f"own {meta['trials']}-trial sweep, which costs {meta['sweep_cost_h']:.2f} h of driving "
+             "(100 frequencies x trials x 6.67 s) before the first mission.", ""]
+    for robot, res in results.items():
+        lines += [f"## {robot} (`{' '.join(ROBOTS[robot]) or 'nominal'}`)", "",
+                  "| controller | kind | seeds | success | mission time (s) | time with failures (s) |",
+                  "|---|---|---|---|---|---|"]
+        for r in res["rows"]:
+            lines.append(f"| {r['controller']} | {r['kind']} | {','.join(map(str, r['seeds'])) or '-'} | "
+                         f"{_fmt(r['success'], 3)} | {_fmt(r['mission_time_s'], 1)} | "
+                         f"{_fmt(r['time_with_failures_s'], 1)} |")
+        if robot != "nominal":
+            lines.append(f"\nOwn-sweep table: {res['own_table']}")
+        lines.append("")
+    lines += ["## The issue's checks", "", "| robot | check | value | passed |", "|---|---|---|---|"]
+    for c in check_rows:
+        v = c["value"]
+        v = "n/a" if v is None else (", ".join(f"{x:.3f}" for x in v) if isinstance(v, list) else f"{v:.3f}")
+        lines.append(f"| {c['robot']} | {c['check']} | {v} | {'yes' if c['passed'] else 'NO'} |")
+    lines += ["", "Regenerate: `" + meta["command"] + "`", ""]
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", type=Path, default=Path("experiments/results/adaptive"))
+    ap.add_argument("--episodes", type=int, default=1000)
+    ap.add_argument("--seed", type=int, default=1000)
+    ap.add_argument("--trials", type=int, default=16, help="trials per frequency of each own sweep")
+    ap.add_argument("--adaptive", nargs="+", default=["ppo-adaptive", "ppo-adaptive-seed1", "ppo-adaptive-seed2"])
+    ap.add_argument("--memoryless", nargs="*", default=["ppo-randomised-duration"])
+    ap.add_argument("--nominal", nargs="*", default=["ppo-freq-duration", "ppo-freq-duration-seed1",
+                                                     "ppo-freq-duration-seed2"])
+    ap.add_argument("--robots", nargs="+", default=list(ROBOTS), choices=list(ROBOTS))
+    args = ap.parse_args(argv)
+    from favbot_rl.io import atomic_write_json, atomic_write_text
+
+    learned = [LearnedSpec("ppo-adaptive", tuple(args.adaptive))]
+    if args.memoryless:
+        learned.append(LearnedSpec("ppo-randomised-duration", tuple(args.memoryless)))
+    if args.nominal:
+        learned.append(LearnedSpec("ppo-freq-duration", tuple(args.nominal)))
+    t0 = time.perf_counter()
+    results = {}
+    for robot in args.robots:
+        sets = ROBOTS[robot]
+        fixed = [ControllerSpec("set1", "paper_table", "table", "set1"),
+                 ControllerSpec("tuned", "tuned_table", "table", "tuned")]
+        own = None
+        if robot != "nominal":
+            own = own_sweep_table(robot, sets, args.out, args.trials)
+            fixed.append(ControllerSpec("own-sweep", "sweep_table", "table", str(own)))
+        cfg = BenchmarkConfig(episodes=args.episodes, seed=args.seed, test_sets=(TestSet(robot, "static", sets),),
+                              controllers=tuple(fixed), learned=tuple(learned), shipped_policies=False,
+                              ensemble=False)
+        t = time.perf_counter()
+        res = run_benchmark(cfg, args.out / robot, progress=lambda s: print(s, flush=True),
+                            command="python experiments/adaptive.py " + " ".join(sys.argv[1:]))
+        own_txt = None
+        if own is not None:
+            from favbot_rl.actuation import load_table
+            own_txt = ", ".join(f"{m.upper()} {v['freq_khz']} kHz / {v['duration_s']:g} s"
+                                for m, v in load_table(str(own)).to_dict().items())
+        results[robot] = {"rows": res["rows"], "own_table": own_txt, "wall_s": time.perf_counter() - t}
+        print(f"{robot}: {time.perf_counter() - t:.0f} s", flush=True)
+    from favbot_rl.physics.dynamics import model_version
+    from favbot_rl.physics.params import load_robot
+    settings = SweepSettings()
+    meta = {"episodes": args.episodes, "seed": args.seed, "trials": args.trials, "robots": {r: list(ROBOTS[r]) for r in args.robots},
+            "sweep_cost_h": 100 * args.trials * settings.duration_s / 3600.0,
+            "policies": {k.name: list(k.policies) for k in learned}, "model": model_version(load_robot("favbot")),
+            "wall_s": time.perf_counter() - t0,
+            "command": "JAX_PLATFORMS=cpu python experiments/adaptive.py " + " ".join(sys.argv[1:])}
+    check_rows = checks(results, "ppo-adaptive", "ppo-freq-duration" if args.nominal else None)
+    atomic_write_json(args.out / "results.json", {"meta": meta, "results": results, "checks": check_rows})
+    atomic_write_text(args.out / "results.md", markdown(results, meta, check_rows))
+    print(f"-> {args.out}/results.md ({meta['wall_s']:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
