@@ -126,8 +126,72 @@ def markdown(results: dict, meta: dict, check_rows: list[dict]) -> str:
         v = c["value"]
         v = "n/a" if v is None else (", ".join(f"{x:.3f}" for x in v) if isinstance(v, list) else f"{v:.3f}")
         lines.append(f"| {c['robot']} | {c['check']} | {v} | {'yes' if c['passed'] else 'NO'} |")
+    ep = meta.get("episode")
+    if ep:
+        lines += ["", f"## One episode ({ep['policy']} on the -10 % robot: `episode.png`)", "",
+                  f"Episode {ep['episode']} of seed {meta['seed']}: {'success' if ep['success'] else 'failure'} "
+                  f"at {ep['time_s']:.0f} s in {ep['cycles']} cycles; the star first in view at cycle "
+                  f"{ep['first_in_view_cycle']}. Frequencies (kHz) per cycle: {ep['freq_khz']}; durations (s): "
+                  f"{ep['duration_s']}."]
     lines += ["", "Regenerate: `" + meta["command"] + "`", ""]
     return "\n".join(lines)
+
+
+def episode_figure(policy: str, sets: tuple[str, ...], path: Path, episodes: int = 16, seed: int = 1000) -> dict:
+    """One episode of ``policy`` on the robot of ``sets``: the frequency and duration chosen per
+    cycle, the heading, the star's bearing in the 60 deg view, and the path. The episode shown
+    is the first successful one of ``episodes`` (seed ``seed``), else the first. Returns a
+    summary of that episode (frequencies per cycle, the cycle the star first came into view)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from favbot_rl.analysis.benchmark import test_set_env
+    from favbot_rl.analysis.evaluate import evaluate
+    from favbot_rl.control.learned import policy_controller
+
+    ctrl, pol = policy_controller(policy)
+    env = test_set_env(TestSet("figure", "static", sets), path.parent / "derived", interface=pol.env_cfg)
+    m, ro = evaluate(ctrl, "set1", episodes, seed, env.scenario, env, return_rollout=True)
+    ok = np.flatnonzero(ro.success)
+    i = int(ok[0]) if ok.size else 0
+    n = int(ro.cycles[i])
+    t, pose, tgt = ro.time_s[i, :n + 1], ro.pose[i, :n + 1], ro.target[i, :n + 1]
+    bearing = np.rad2deg(np.angle(np.exp(1j * (np.arctan2(tgt[:, 1] - pose[:, 1], tgt[:, 0] - pose[:, 0])
+                                                - pose[:, 2]))))
+    in_view = np.abs(bearing) <= 30.0
+    fig, ax = plt.subplots(2, 2, figsize=(11, 7))
+    a = ax[0, 0]
+    a.bar(t[:-1], ro.freq_khz[i, :n], width=np.maximum(ro.duration_s[i, :n], 0.3), align="edge",
+          color=np.where(in_view[:-1], "tab:orange", "tab:blue"))
+    a.set(xlabel="mission time (s)", ylabel="frequency (kHz)",
+          title="frequency per cycle (bar width: duration; orange: star in view)")
+    a = ax[0, 1]
+    a.plot(t, np.rad2deg(np.unwrap(pose[:, 2])), ".-")
+    a.set(xlabel="mission time (s)", ylabel="heading (deg, unwrapped)", title="heading")
+    a = ax[1, 0]
+    a.plot(t, bearing, ".-")
+    a.axhspan(-30, 30, color="tab:orange", alpha=0.15, label="in the 60 deg view")
+    a.set(xlabel="mission time (s)", ylabel="star bearing (deg)", title="the star relative to the heading")
+    a.legend(loc="lower right")
+    a = ax[1, 1]
+    a.plot(pose[:, 0], pose[:, 1], ".-", label="robot")
+    a.scatter([tgt[-1, 0]], [tgt[-1, 1]], marker="*", s=250, c="k", label="star")
+    a.set_aspect("equal")
+    a.set(xlabel="x (cm)", ylabel="y (cm)", title="path")
+    a.legend()
+    fig.suptitle(f"{pol.name} on {' '.join(sets) or 'the nominal robot'}: episode {i} of seed {seed} "
+                 f"({'success' if ro.success[i] else 'failure'} at {t[-1]:.0f} s, {n} cycles)")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    first = int(np.argmax(in_view)) if in_view.any() else None
+    return {"policy": pol.name, "robot": list(sets), "episode": i, "success": bool(ro.success[i]),
+            "time_s": float(t[-1]), "cycles": n, "first_in_view_cycle": first,
+            "freq_khz": [int(f) for f in ro.freq_khz[i, :n]], "duration_s": [round(float(d), 2) for d in ro.duration_s[i, :n]],
+            "success_of_the_batch": float(m["success_rate"]["mean"]), "figure": str(path)}
 
 
 def main(argv=None) -> int:
@@ -141,7 +205,12 @@ def main(argv=None) -> int:
     ap.add_argument("--nominal", nargs="*", default=["ppo-freq-duration", "ppo-freq-duration-seed1",
                                                      "ppo-freq-duration-seed2"])
     ap.add_argument("--robots", nargs="+", default=list(ROBOTS), choices=list(ROBOTS))
+    ap.add_argument("--figure-only", action="store_true", help="only the episode figure (episode.png)")
     args = ap.parse_args(argv)
+    if args.figure_only:
+        ep = episode_figure(args.adaptive[0], ROBOTS["f0_-10"], args.out / "episode.png", seed=args.seed)
+        print(json.dumps(ep))
+        return 0
     from favbot_rl.io import atomic_write_json, atomic_write_text
 
     learned = [LearnedSpec("ppo-adaptive", tuple(args.adaptive))]
@@ -181,6 +250,7 @@ def main(argv=None) -> int:
             "wall_s": time.perf_counter() - t0,
             "command": "JAX_PLATFORMS=cpu python experiments/adaptive.py " + " ".join(sys.argv[1:])}
     check_rows = checks(results, "ppo-adaptive", "ppo-freq-duration" if args.nominal else None)
+    meta["episode"] = episode_figure(args.adaptive[0], ROBOTS["f0_-10"], args.out / "episode.png", seed=args.seed)
     atomic_write_json(args.out / "results.json", {"meta": meta, "results": results, "checks": check_rows})
     atomic_write_text(args.out / "results.md", markdown(results, meta, check_rows))
     print(f"-> {args.out}/results.md ({meta['wall_s']:.0f} s)")
