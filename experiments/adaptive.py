@@ -1,7 +1,7 @@
 """Issue 14: what adaptation to an unknown robot is worth, on held-out robots.
 
     JAX_PLATFORMS=cpu python experiments/adaptive.py --out experiments/results/adaptive
-        [--episodes 1000] [--seed 1000] [--trials 16]
+        [--episodes 1000] [--seed 1000] [--trials 16] [--jobs N]
         [--adaptive NAME|RUN ...] [--memoryless NAME|RUN ...] [--nominal NAME|RUN ...]
 
 Held-out robots (``ROBOTS``): every resonance x0.90 and x1.10 on glass, and the nominal robot on
@@ -205,6 +205,7 @@ def main(argv=None) -> int:
     ap.add_argument("--nominal", nargs="*", default=["ppo-freq-duration", "ppo-freq-duration-seed1",
                                                      "ppo-freq-duration-seed2"])
     ap.add_argument("--robots", nargs="+", default=list(ROBOTS), choices=list(ROBOTS))
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes per robot (favbot-rl benchmark --jobs)")
     ap.add_argument("--figure-only", action="store_true", help="only the episode figure (episode.png)")
     args = ap.parse_args(argv)
     if args.figure_only:
@@ -232,7 +233,7 @@ def main(argv=None) -> int:
                               controllers=tuple(fixed), learned=tuple(learned), shipped_policies=False,
                               ensemble=False)
         t = time.perf_counter()
-        res = run_benchmark(cfg, args.out / robot, progress=lambda s: print(s, flush=True),
+        res = run_benchmark(cfg, args.out / robot, jobs=args.jobs, progress=lambda s: print(s, flush=True),
                             command="python experiments/adaptive.py " + " ".join(sys.argv[1:]))
         own_txt = None
         if own is not None:

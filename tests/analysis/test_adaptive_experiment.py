@@ -1,0 +1,66 @@
+"""``experiments/adaptive.py``'s pieces (the full run trains nothing but evaluates for many
+minutes): a held-out robot's own-sweep table, the issue's checks and the report."""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def adaptive():
+    spec = importlib.util.spec_from_file_location("adaptive_experiment", ROOT / "experiments" / "adaptive.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _row(name, kind, success, time_s, ci=True):
+    stat = lambda m: {"mean": m, "ci95": [m - 0.01, m + 0.01] if ci and m is not None else [None, None]}
+    return {"controller": name, "kind": kind, "test_set": "x", "episodes": 100, "success": stat(success),
+            "mission_time_s": stat(time_s), "time_with_failures_s": stat(time_s), "seeds": [0, 1, 2]}
+
+
+def _results(adaptive_success, adaptive_time):
+    res = {}
+    for robot in ("nominal", "f0_-10", "f0_+10", "teflon"):
+        rows = [_row("set1", "paper_table", 0.5, 200.0), _row("ppo-adaptive", "learned", adaptive_success, adaptive_time)]
+        rows.append(_row("ppo-freq-duration", "learned", 0.99, 50.0) if robot == "nominal"
+                    else _row("own-sweep", "sweep_table", 0.97, 90.0))
+        res[robot] = {"rows": rows, "own_table": None if robot == "nominal" else "STRAIGHT 8 kHz / 2 s"}
+    return res
+
+
+def test_checks_pass_and_fail_on_the_numbers(adaptive):
+    good = adaptive.checks(_results(0.97, 55.0), "ppo-adaptive", "ppo-freq-duration")
+    assert len(good) == 8 and all(c["passed"] for c in good)
+    slow = adaptive.checks(_results(0.97, 120.0), "ppo-adaptive", "ppo-freq-duration")
+    assert [c["passed"] for c in slow if "1.3 x" in c["check"]] == [False] * 3     # 120 / 90 > 1.3
+    assert [c["passed"] for c in slow if "1.15 x" in c["check"]] == [False]        # 120 / 50 > 1.15
+    weak = adaptive.checks(_results(0.30, 55.0), "ppo-adaptive", "ppo-freq-duration")
+    assert not any(c["passed"] for c in weak if c["check"].startswith("success"))
+    none = adaptive.checks(_results(0.0, None), "ppo-adaptive", "ppo-freq-duration")   # no success at all
+    assert not any(c["passed"] for c in none)
+
+
+def test_report_lists_every_robot_and_check(adaptive):
+    res = _results(0.5, 80.0)
+    meta = {"episodes": 100, "seed": 1000, "trials": 16, "model": "m", "sweep_cost_h": 2.96,
+            "command": "python experiments/adaptive.py"}
+    md = adaptive.markdown(res, meta, adaptive.checks(res, "ppo-adaptive", "ppo-freq-duration"))
+    for robot in ("nominal", "f0_-10", "f0_+10", "teflon"):
+        assert f"## {robot} " in md
+    assert "| f0_-10 | success >= 0.95 | 0.500 | NO |" in md and "2.96 h of driving" in md
+
+
+def test_own_sweep_table_follows_the_shifted_robot(adaptive, tmp_path):
+    from favbot_rl.actuation import load_table
+    table = adaptive.own_sweep_table("f0_-10", adaptive.ROBOTS["f0_-10"], tmp_path, trials=2)
+    t = load_table(str(table))
+    assert t.straight.freq_khz == 8          # the nominal robot's sweep gives 9 kHz; 0.9 x 9 = 8.1
+    assert (tmp_path / "sweeps" / "f0_-10" / "robot.yaml").exists()
+    assert adaptive.own_sweep_table("f0_-10", adaptive.ROBOTS["f0_-10"], tmp_path, trials=2) == table   # reused
