@@ -21,7 +21,7 @@ class PPOConfig:
     action_mode: ActionMode | None = None   # replaces the env config's action mode (e.g. modes)
     modes_table: str | None = None       # replaces the env config's modes_table (action_mode modes)
     robot_pool: tuple[str, ...] | None = None  # replaces the env config's robot_pool ("NAME", "NAME:SUBSTRATE", "ensemble")
-    sets: tuple[str, ...] = ()           # KEY=VALUE overrides of the env config, applied last (analysis.overrides; train --set)
+    sets: tuple[str, ...] = ()           # KEY=VALUE overrides of the env config, applied last (envs.overrides; train --set)
     seed: int = 0                        # the run's PRNG seed (same seed -> same run)
     total_timesteps: int = 1_000_000     # env steps over the whole run (all envs together)
     num_envs: int = 256                  # parallel envs of the batched env
@@ -53,7 +53,7 @@ class PPOConfig:
         if self.gru_prev_action and not self.recurrent:
             raise ConfigError("ppo.gru_prev_action needs recurrent: true (it is an input of the GRU)")
         if self.sets:   # keys checked here (a ConfigError names the bad key and the valid ones)
-            from favbot_rl.analysis.overrides import parse_sets, split_overrides
+            from favbot_rl.envs.overrides import parse_sets, split_overrides
             split_overrides(parse_sets(self.sets))
         for name, tp in (("observation", Observation), ("action_mode", ActionMode)):
             value = getattr(self, name)
@@ -128,13 +128,13 @@ def env_config_for(env_id: str, **overrides) -> EnvConfig:
 
 def resolve_env_config(cfg: PPOConfig, derived_dir=None) -> EnvConfig:
     """The env config the run trains on: the env id's, with the config's overrides, then its
-    ``sets`` (``analysis.overrides``; a changed robot or camera is written as YAML under
+    ``sets`` (``envs.overrides``; a changed robot or camera is written as YAML under
     ``derived_dir``, by default a temp folder)."""
     env_cfg = env_config_for(cfg.env_id, scenario=cfg.scenario, max_time_s=cfg.max_time_s,
                              reward_time=cfg.reward_time, observation=cfg.observation,
                              action_mode=cfg.action_mode, modes_table=cfg.modes_table,
                              robot_pool=cfg.robot_pool)
     if cfg.sets:
-        from favbot_rl.analysis.overrides import apply_overrides
+        from favbot_rl.envs.overrides import apply_overrides
         env_cfg, _ = apply_overrides(env_cfg, None, cfg.sets, derived_dir)
     return env_cfg

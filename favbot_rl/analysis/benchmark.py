@@ -2,7 +2,7 @@
 (``favbot-rl benchmark``; protocol and env cards in ``docs/benchmark.md``).
 
 A test set is a benchmark task (``configs/benchmark/tasks/<task>.yaml``, the env config of the
-registered ``favbot/Bench-*-v0`` id) plus ``KEY=VALUE`` overrides (``analysis.overrides``: a
+registered ``favbot/Bench-*-v0`` id) plus ``KEY=VALUE`` overrides (``envs.overrides``: a
 shifted robot, another floor). Every controller meets the same episodes (seed) of each test set
 with that set's scenario, robot, camera, vision pause, success radius and time limit; a learned
 policy keeps only its interface (``observation``, fixed ``duration_s`` of a frequency-only head).
@@ -47,7 +47,7 @@ class TestSet:
     __test__ = False        # not a pytest class
     name: str                       # e.g. in_distribution, far, f0_-5
     task: str                       # configs/benchmark/tasks/<task>.yaml
-    set: tuple[str, ...] = ()       # KEY=VALUE overrides (analysis.overrides)
+    set: tuple[str, ...] = ()       # KEY=VALUE overrides (envs.overrides)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -130,7 +130,7 @@ def expand(cfg: BenchmarkConfig) -> tuple[list[TestSet], list[ControllerSpec], l
 def test_set_env(ts: TestSet, derived_dir: str | Path | None = None, interface=None):
     """The ``EnvConfig`` a controller is evaluated on for ``ts``; ``interface``: a learned
     policy's training env, whose ``INTERFACE_FIELDS`` it keeps."""
-    from favbot_rl.analysis.overrides import apply_overrides
+    from favbot_rl.envs.overrides import apply_overrides
     from favbot_rl.analysis.tune_table import load_task
 
     env, _ = apply_overrides(load_task(ts.task), None, ts.set, derived_dir)

@@ -27,7 +27,7 @@ from typing import Iterable
 
 from favbot_rl.actuation import DURATION_UNIT_S, N_DURATION, N_FREQ, ActuationTable, Mode, ModeSetting, load_table
 from favbot_rl.analysis.evaluate import default_max_cycles, evaluate
-from favbot_rl.analysis.overrides import apply_overrides
+from favbot_rl.envs.overrides import apply_overrides
 from favbot_rl.config import load
 from favbot_rl.control.registry import make_controller
 from favbot_rl.envs.config import EnvConfig
@@ -76,7 +76,7 @@ def tune_table(budget: int = 300, seed: int = 0, episodes: int = 200, val_seed: 
                around: str = "set1") -> dict:
     """Search the table; ``{"table": ActuationTable, "value": best objective, "trials": [...]}``.
 
-    ``sets``: ``KEY=VALUE`` overrides of every task (``analysis.overrides``: ``env.robot=...``,
+    ``sets``: ``KEY=VALUE`` overrides of every task (``envs.overrides``: ``env.robot=...``,
     ``robot.f0_scale=0.95``); ``controller``: ``table`` (CNN) or ``oracle`` (true classes);
     each mode's frequency is searched within ``freq_window`` kHz of ``around``'s (a table).
     """

@@ -68,7 +68,7 @@ def run(args) -> int:
     if not -0.5 < args.f0_shift < 0.5:
         raise ValueError(f"--f0-shift must be in (-0.5, 0.5), got {args.f0_shift}")
     scenario = load_scenario(args.scenario)
-    from favbot_rl.analysis.overrides import apply_overrides
+    from favbot_rl.envs.overrides import apply_overrides
     if args.sets:   # ConfigError (a ValueError) names a bad key and the valid ones: before any work
         import tempfile
         with tempfile.TemporaryDirectory() as tmp:

@@ -3,7 +3,7 @@ fixed table (CNN or oracle classes), the random baseline, or a learned policy (`
 NAME|PATH``: a shipped policy, ``favbot-rl policies``, or a ``favbot-rl train`` run directory).
 
 ``--set KEY=VALUE`` (repeatable) changes the env, scenario, robot or camera of the evaluation
-(``favbot_rl.analysis.overrides``): ``--set robot.f0_scale=0.95``, ``--set
+(``favbot_rl.envs.overrides``): ``--set robot.f0_scale=0.95``, ``--set
 robot.substrate=teflon``, ``--set env.scenario.distance_cm=[60,90]``, ``--set env.max_time_s=120``."""
 
 from __future__ import annotations
@@ -47,7 +47,7 @@ def _fmt(stat: dict, digits: int = 1) -> str:
 def run(args) -> int:
     from favbot_rl.actuation import check_drivable_table, load_table
     from favbot_rl.analysis.evaluate import evaluate, load_scenario
-    from favbot_rl.analysis.overrides import apply_overrides
+    from favbot_rl.envs.overrides import apply_overrides
     from favbot_rl.envs.config import EnvConfig
     from favbot_rl.control.registry import make_controller
     from favbot_rl.io import atomic_write_json, claim_out_dir

@@ -64,9 +64,9 @@ def run_noise_free(cfg, args) -> int:
 
 
 def sweep_robot(robot: str, sets):
-    """The robot a sweep drives: ``robot`` with ``robot.*`` overrides (``analysis.overrides``);
+    """The robot a sweep drives: ``robot`` with ``robot.*`` overrides (``envs.overrides``);
     any other root is refused, naming it (a sweep has no env, scenario or camera)."""
-    from favbot_rl.analysis.overrides import derived_robot, parse_sets, split_overrides
+    from favbot_rl.envs.overrides import derived_robot, parse_sets, split_overrides
     from favbot_rl.config import ConfigError
     from favbot_rl.physics.params import load_robot
 

@@ -35,7 +35,7 @@ def register(sub) -> None:
                         "100: the full 1..100 kHz range)")
     p.add_argument("--around", default="set1", help="the table whose frequencies centre the search (default set1)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="sets",
-                   help="override of every task (analysis.overrides), e.g. robot.f0_scale=0.95")
+                   help="override of every task (envs.overrides), e.g. robot.f0_scale=0.95")
     p.set_defaults(func=run)
 
 

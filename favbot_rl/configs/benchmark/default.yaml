@@ -2,7 +2,7 @@
 # Every controller below, and every shipped policy kind (shipped_policies: one learned row per
 # kind, its training seeds aggregated), on every test set, with the same episodes (seed).
 # A test set is a task (configs/benchmark/tasks/<task>.yaml, the env config of the registered
-# favbot/Bench-*-v0 id) plus KEY=VALUE overrides (favbot_rl.analysis.overrides).
+# favbot/Bench-*-v0 id) plus KEY=VALUE overrides (favbot_rl.envs.overrides).
 episodes: 200
 seed: 1000                  # test episodes; tune-table validates on seed 5000, policies were selected on 5000
 shipped_policies: true

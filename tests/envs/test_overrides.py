@@ -1,11 +1,11 @@
-"""KEY=VALUE overrides (analysis.overrides), the time-with-failures metric, the random baseline."""
+"""KEY=VALUE overrides (envs.overrides), the time-with-failures metric, the random baseline."""
 
 import numpy as np
 import pytest
 
 from favbot_rl import cli
 from favbot_rl.analysis.evaluate import summarize, time_with_failures
-from favbot_rl.analysis.overrides import apply_overrides, parse_sets
+from favbot_rl.envs.overrides import apply_overrides, parse_sets
 from favbot_rl.config import ConfigError
 from favbot_rl.envs.config import EnvConfig
 from favbot_rl.physics.params import load_robot
@@ -68,7 +68,7 @@ def test_time_with_failures_counts_failures_at_the_limit():
     assert "time_with_failures_s" not in summarize(ep)   # no limit given: not computed
 
 
-@pytest.mark.parametrize("name", ["favbot_rl.analysis.overrides", "favbot_rl.control.uniform"])
+@pytest.mark.parametrize("name", ["favbot_rl.envs.overrides", "favbot_rl.control.uniform"])
 def test_docstring_examples_run(name):
     import doctest
     import importlib
