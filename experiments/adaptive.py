@@ -64,6 +64,30 @@ def own_sweep_table(name: str, sets: tuple[str, ...], out: Path, trials: int) ->
     return table
 
 
+def turns_by_scale(scales=(0.85, 0.9, 0.95, 1.0, 1.05, 1.1, 1.15)) -> dict:
+    """Noise-free, 1 kHz grid: each resonance scale's fastest clockwise turn and fastest
+    frequency, and the best worst-case clockwise turn rate over all the scales (is there one
+    frequency that turns every robot of the training range?)."""
+    import numpy as np
+
+    from favbot_rl.analysis.characterise import continuous_response
+    from favbot_rl.envs.overrides import derived_robot
+
+    per, omegas = [], []
+    for sc in scales:
+        rec = [r for r in continuous_response(derived_robot("favbot", {"f0_scale": sc}), 1.0)
+               if abs(r["freq_khz"] - round(r["freq_khz"])) < 1e-6]
+        w = np.array([r["omega"] for r in rec])
+        v = np.array([r["v"] for r in rec])
+        f = np.array([int(round(r["freq_khz"])) for r in rec])
+        omegas.append(w)
+        per.append({"f0_scale": sc, "fastest_cw_khz": int(f[np.argmin(w)]), "cw_rad_s": float(-w.min()),
+                    "fastest_khz": int(f[np.argmax(v)]), "v_cm_s": float(v.max())})
+    worst_cw = (-np.array(omegas)).min(axis=0)          # per frequency: the slowest CW rate over scales
+    return {"per_scale": per, "best_worst_case_cw_rad_s": float(max(worst_cw.max(), 0.0)),
+            "at_khz": int(f[np.argmax(worst_cw)])}
+
+
 def _row(rows: list[dict], controller: str) -> dict | None:
     return next((r for r in rows if r["controller"] == controller), None)
 
@@ -78,16 +102,18 @@ def checks(results: dict, adaptive: str, nominal_kind: str | None) -> list[dict]
             continue
         out.append({"robot": robot, "check": "success >= 0.95", "value": a["success"]["mean"],
                     "ci95": a["success"]["ci95"], "passed": a["success"]["mean"] >= 0.95})
-        t, t_own = a["mission_time_s"]["mean"], own["mission_time_s"]["mean"] if own else None
+        # failure-aware (issue 13): over successes alone a policy that succeeds only on its easy
+        # episodes would pass with a short mission time
+        t, t_own = a["time_with_failures_s"]["mean"], own["time_with_failures_s"]["mean"] if own else None
         ratio = t / t_own if t is not None and t_own else None
-        out.append({"robot": robot, "check": "mission time <= 1.3 x own-sweep table's", "value": ratio,
+        out.append({"robot": robot, "check": "time with failures <= 1.3 x own-sweep table's", "value": ratio,
                     "times_s": [t, t_own], "passed": ratio is not None and ratio <= 1.3})
     rows = results["nominal"]["rows"]
     a, n = _row(rows, adaptive), _row(rows, nominal_kind) if nominal_kind else None
     if a is not None and n is not None:
-        t, tn = a["mission_time_s"]["mean"], n["mission_time_s"]["mean"]
+        t, tn = a["time_with_failures_s"]["mean"], n["time_with_failures_s"]["mean"]
         ratio = t / tn if t is not None and tn else None
-        out.append({"robot": "nominal", "check": f"mission time <= 1.15 x {nominal_kind}'s", "value": ratio,
+        out.append({"robot": "nominal", "check": f"time with failures <= 1.15 x {nominal_kind}'s", "value": ratio,
                     "times_s": [t, tn], "passed": ratio is not None and ratio <= 1.15})
         hi = a["success"]["ci95"][1] if a["success"]["ci95"][1] is not None else a["success"]["mean"]
         lo = n["success"]["ci95"][0] if n["success"]["ci95"][0] is not None else n["success"]["mean"]
@@ -126,12 +152,23 @@ def markdown(results: dict, meta: dict, check_rows: list[dict]) -> str:
         v = c["value"]
         v = "n/a" if v is None else (", ".join(f"{x:.3f}" for x in v) if isinstance(v, list) else f"{v:.3f}")
         lines.append(f"| {c['robot']} | {c['check']} | {v} | {'yes' if c['passed'] else 'NO'} |")
+    tb = meta.get("turns")
+    if tb:
+        lines += ["", "## One frequency for every robot? (noise-free, 1 kHz grid)", "",
+                  "| resonance scale | fastest clockwise turn | rate (rad/s) | fastest forward | v (cm/s) |",
+                  "|---|---|---|---|---|"]
+        lines += [f"| {r['f0_scale']:.2f} | {r['fastest_cw_khz']} kHz | {r['cw_rad_s']:.3f} | "
+                  f"{r['fastest_khz']} kHz | {r['v_cm_s']:.2f} |" for r in tb["per_scale"]]
+        lines += ["", f"The best clockwise rate that one frequency gives every scale: "
+                      f"{tb['best_worst_case_cw_rad_s']:.3f} rad/s."]
     ep = meta.get("episode")
     if ep:
         lines += ["", f"## One episode ({ep['policy']} on the -10 % robot: `episode.png`)", "",
                   f"Episode {ep['episode']} of seed {meta['seed']}: {'success' if ep['success'] else 'failure'} "
-                  f"at {ep['time_s']:.0f} s in {ep['cycles']} cycles; the star first in view at cycle "
-                  f"{ep['first_in_view_cycle']}. Frequencies (kHz) per cycle: {ep['freq_khz']}; durations (s): "
+                  f"at {ep['time_s']:.0f} s in {ep['cycles']} cycles; "
+                  + ("the star never in view" if ep["first_in_view_cycle"] is None
+                     else f"the star first in view at cycle {ep['first_in_view_cycle']}")
+                  + f". Frequencies (kHz) per cycle: {ep['freq_khz']}; durations (s): "
                   f"{ep['duration_s']}."]
     lines += ["", "Regenerate: `" + meta["command"] + "`", ""]
     return "\n".join(lines)
@@ -207,7 +244,20 @@ def main(argv=None) -> int:
     ap.add_argument("--robots", nargs="+", default=list(ROBOTS), choices=list(ROBOTS))
     ap.add_argument("--jobs", type=int, default=1, help="worker processes per robot (favbot-rl benchmark --jobs)")
     ap.add_argument("--figure-only", action="store_true", help="only the episode figure (episode.png)")
+    ap.add_argument("--report-only", action="store_true",
+                    help="only rewrite results.md and the checks from OUT/results.json (no evaluation)")
     args = ap.parse_args(argv)
+    if args.report_only:
+        from favbot_rl.io import atomic_write_json, atomic_write_text
+        data = json.loads((args.out / "results.json").read_text())
+        nominal = next((r["controller"] for r in data["results"].get("nominal", {}).get("rows", [])
+                        if r["controller"] == "ppo-freq-duration"), None)
+        data["checks"] = checks(data["results"], "ppo-adaptive", nominal)
+        data["meta"].setdefault("turns", turns_by_scale())
+        atomic_write_json(args.out / "results.json", data)
+        atomic_write_text(args.out / "results.md", markdown(data["results"], data["meta"], data["checks"]))
+        print(f"-> {args.out}/results.md (report only)")
+        return 0
     if args.figure_only:
         ep = episode_figure(args.adaptive[0], ROBOTS["f0_-10"], args.out / "episode.png", seed=args.seed)
         print(json.dumps(ep))
@@ -251,6 +301,7 @@ def main(argv=None) -> int:
             "wall_s": time.perf_counter() - t0,
             "command": "JAX_PLATFORMS=cpu python experiments/adaptive.py " + " ".join(sys.argv[1:])}
     check_rows = checks(results, "ppo-adaptive", "ppo-freq-duration" if args.nominal else None)
+    meta["turns"] = turns_by_scale()
     meta["episode"] = episode_figure(args.adaptive[0], ROBOTS["f0_-10"], args.out / "episode.png", seed=args.seed)
     atomic_write_json(args.out / "results.json", {"meta": meta, "results": results, "checks": check_rows})
     atomic_write_text(args.out / "results.md", markdown(results, meta, check_rows))

@@ -64,3 +64,10 @@ def test_own_sweep_table_follows_the_shifted_robot(adaptive, tmp_path):
     assert t.straight.freq_khz == 8          # the nominal robot's sweep gives 9 kHz; 0.9 x 9 = 8.1
     assert (tmp_path / "sweeps" / "f0_-10" / "robot.yaml").exists()
     assert adaptive.own_sweep_table("f0_-10", adaptive.ROBOTS["f0_-10"], tmp_path, trials=2) == table   # reused
+
+
+def test_the_turning_band_moves_with_the_resonance_scale(adaptive):
+    tb = adaptive.turns_by_scale((0.9, 1.0, 1.1))
+    cw = [r["fastest_cw_khz"] for r in tb["per_scale"]]
+    assert cw[0] < cw[1] < cw[2] and cw[1] == 57        # the nominal robot's SEARCH frequency
+    assert tb["best_worst_case_cw_rad_s"] < 0.05          # no one frequency turns all three well
