@@ -1,6 +1,7 @@
 """Train, select and ship the learned policies (``favbot_rl/data/policies/``).
 
-    JAX_PLATFORMS=cpu python experiments/ship_policies.py [--kinds ppo-freq ppo-freq-duration]
+    JAX_PLATFORMS=cpu python experiments/ship_policies.py [--kinds ppo-freq ppo-freq-duration
+        ppo-adaptive ppo-randomised-duration]
         [--seeds 0 1 2] [--runs runs/ship] [--last 5]
 
 For each kind and training seed: ``favbot-rl train`` with the kind's config (``KINDS``);
@@ -105,7 +106,9 @@ def ship(kind: str, seed: int, runs: Path, last: int) -> dict:
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--kinds", nargs="+", default=list(KINDS), choices=list(KINDS))
+    # the adaptive kinds are trained and shipped only when asked for: none meets issue 14's
+    # targets yet (experiments/results/adaptive/results.md)
+    ap.add_argument("--kinds", nargs="+", default=["ppo-freq", "ppo-freq-duration"], choices=list(KINDS))
     ap.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
     ap.add_argument("--runs", default="runs/ship")
     ap.add_argument("--last", type=int, default=5)
