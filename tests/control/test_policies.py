@@ -121,4 +121,4 @@ def test_adaptive_training_configs_randomise_the_robot(name, recurrent, env_id):
     substrates = sorted(r.substrate for r in FavbotEnv(env_cfg).robot_cfgs)
     assert substrates == ["glass", "teflon"]
     base = load_ppo_config("adaptive_duration")
-    assert cfg.replace(recurrent=True, env_id=base.env_id) == base   # the baseline differs only there
+    assert cfg.replace(recurrent=True, gru_prev_action=True, env_id=base.env_id) == base   # the baseline differs only there

@@ -48,6 +48,7 @@ channels: [8, 16]         # conv 8@4x4 stride 2, conv 16@3x3 stride 2
 hidden: 64
 recurrent: true           # GRU between torso and heads
 gru_size: 64              # floats of memory carried from cycle to cycle
+gru_prev_action: true     # the GRU also reads the previous frequency action, one-hot (as adaptive_duration.yaml)
 updates_per_chunk: 10     # one jitted chunk = 10 updates = 81,920 env steps
 checkpoint_every: 1       # chunks
 keep_checkpoints: 60      # all of them: pick the best by a held-out evaluation

@@ -1,6 +1,6 @@
 # Adaptive control (issue 14), the BASELINE: the MEMORYLESS JAX PPO on favbot/FAVbotDuration-v0 over
 # the same robots as configs/train/adaptive_duration.yaml (same randomisation, schedule, budget and
-# PPO numbers; only recurrent: false): is it the memory that helps, or the randomisation? The scenario is
+# PPO numbers; only recurrent: false, so no GRU and no previous-action input): is it the memory that helps, or the randomisation? The scenario is
 # the comparison's STATIC one (configs/scenario/static.yaml: star out of view, clockwise side,
 # 20-60 cm) with domain randomisation wide enough to need adaptation:
 #   - every resonance x U(0.85, 1.15) per episode (scenario.f0_scale_range): today a 10 %
@@ -44,7 +44,7 @@ max_grad_norm: 0.5
 normalize_advantages: true
 channels: [8, 16]         # conv 8@4x4 stride 2, conv 16@3x3 stride 2
 hidden: 64
-recurrent: false          # no memory: the one difference from adaptive_duration.yaml
+recurrent: false          # no memory (nor its previous-action input): the difference from adaptive_duration.yaml
 updates_per_chunk: 10     # one jitted chunk = 10 updates = 81,920 env steps
 checkpoint_every: 1       # chunks
 keep_checkpoints: 60      # all of them: pick the best by a held-out evaluation
