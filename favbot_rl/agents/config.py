@@ -7,6 +7,7 @@ from typing import get_args
 
 from favbot_rl.config import ConfigError, load
 from favbot_rl.envs.config import ActionMode, EnvConfig, Observation, ScenarioConfig, load_env_config
+from favbot_rl.envs.overrides import apply_overrides, parse_sets, split_overrides
 from favbot_rl.envs.registration import ENV_CONFIGS
 
 
@@ -53,7 +54,6 @@ class PPOConfig:
         if self.gru_prev_action and not self.recurrent:
             raise ConfigError("ppo.gru_prev_action needs recurrent: true (it is an input of the GRU)")
         if self.sets:   # keys checked here (a ConfigError names the bad key and the valid ones)
-            from favbot_rl.envs.overrides import parse_sets, split_overrides
             split_overrides(parse_sets(self.sets))
         for name, tp in (("observation", Observation), ("action_mode", ActionMode)):
             value = getattr(self, name)
@@ -135,6 +135,5 @@ def resolve_env_config(cfg: PPOConfig, derived_dir=None) -> EnvConfig:
                              action_mode=cfg.action_mode, modes_table=cfg.modes_table,
                              robot_pool=cfg.robot_pool)
     if cfg.sets:
-        from favbot_rl.envs.overrides import apply_overrides
         env_cfg, _ = apply_overrides(env_cfg, None, cfg.sets, derived_dir)
     return env_cfg

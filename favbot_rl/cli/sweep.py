@@ -70,11 +70,12 @@ def sweep_robot(robot: str, sets):
     from favbot_rl.config import ConfigError
     from favbot_rl.physics.params import load_robot
 
-    nested = split_overrides(parse_sets(sets))
-    other = sorted(k for k in parse_sets(sets) if not k.startswith("robot."))
+    parsed = parse_sets(sets)
+    other = sorted(k for k in parsed if not k.startswith("robot."))
     if other:
         raise ConfigError(f"sweep --set takes robot.* keys only (robot.<field>, robot.f0_scale, "
                           f"robot.f0_shift); got {other}: a sweep has no env, scenario or camera")
+    nested = split_overrides(parsed)
     return derived_robot(robot, nested["robot"]) if nested["robot"] else load_robot(robot)
 
 
