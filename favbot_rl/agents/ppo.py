@@ -80,9 +80,9 @@ class Transition(NamedTuple):
 class Trainer(NamedTuple):
     """The jittable pieces of a run (``make_trainer``)."""
     init: Callable           # key -> RunnerState
-    rollout: Callable        # RunnerState -> (env_state, hidden, Transition (num_steps, num_envs)) (hidden:
-                             # (GRU state, previous action) with gru_prev_action):
-                             # the rollout of one update, under the runner's params and key
+    rollout: Callable        # RunnerState -> (env_state, hidden, prev_action, Transition (num_steps, num_envs)):
+                             # the rollout of one update, under the runner's params and key (the
+                             # carried GRU state and previous action: None where not used)
     update: Callable         # RunnerState -> (RunnerState, metrics): one PPO update
     run_chunk: Callable      # (RunnerState, limit) -> (RunnerState, metrics (updates_per_chunk,));
                              # jitted; updates once the count reaches `limit` are skipped (NaN rows)
@@ -183,12 +183,11 @@ def make_trainer(cfg: PPOConfig, env_cfg: EnvConfig, generator=None) -> Trainer:
 
         (env_state, hidden, prev, _), traj = jax.lax.scan(
             env_step, (runner.env_state, runner.hidden, runner.prev_action, k_roll), None, cfg.num_steps)
-        return env_state, (hidden, prev) if reads_prev else hidden, traj
+        return env_state, hidden, prev, traj
 
     def update(runner: RunnerState, _=None):
         key, k_roll, k_perm = jax.random.split(runner.key, 3)
-        env_state, hidden, traj = rollout(runner, k_roll)
-        hidden, prev = hidden if reads_prev else (hidden, None)
+        env_state, hidden, prev, traj = rollout(runner, k_roll)
 
         # CALCULATE ADVANTAGE
         _, last_value, _ = policy_step(network, runner.params, env_state.obs, hidden, prev)

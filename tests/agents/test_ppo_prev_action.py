@@ -30,8 +30,8 @@ def tiny():
     env_cfg = resolve_env_config(cfg)
     trainer = ppo.make_trainer(cfg, env_cfg)
     runner = trainer.init(jax.random.PRNGKey(3))
-    env_state, carry, traj = jax.jit(trainer.rollout)(runner)
-    return cfg, env_cfg, trainer, runner, (env_state, carry, traj)
+    env_state, hidden, prev, traj = jax.jit(trainer.rollout)(runner)
+    return cfg, env_cfg, trainer, runner, (env_state, (hidden, prev), traj)
 
 
 def test_action_input_is_the_previous_action_and_minus_one_at_starts(tiny):

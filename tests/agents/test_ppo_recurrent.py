@@ -36,7 +36,7 @@ def tiny(request):
     env_cfg = resolve_env_config(cfg)
     trainer = ppo.make_trainer(cfg, env_cfg)
     runner = trainer.init(jax.random.PRNGKey(3))
-    env_state, hidden, traj = jax.jit(trainer.rollout)(runner)
+    env_state, hidden, _, traj = jax.jit(trainer.rollout)(runner)
     return cfg, env_cfg, trainer, runner, (env_state, hidden, traj)
 
 
