@@ -1,7 +1,7 @@
 """Train, select and ship the learned policies (``favbot_rl/data/policies/``).
 
     JAX_PLATFORMS=cpu python experiments/ship_policies.py [--kinds ppo-freq ppo-freq-duration
-        ppo-adaptive ppo-randomised-duration]
+        ppo-adaptive ppo-randomised-duration ppo-sb3]
         [--seeds 0 1 2] [--runs runs/ship] [--last 5]
 
 For each kind and training seed: ``favbot-rl train`` with the kind's config (``KINDS``);
@@ -12,6 +12,8 @@ and scenario): success >= 0.995 (else the highest success), then the shortest mi
 ``KIND`` (seed 0) or ``KIND-seedS``, with ``info.json`` holding how it was trained and
 chosen, the model version, and a held-out evaluation (1000 episodes, seed 1000) beside
 Set 1 on the same episodes. A run directory that already finished is not retrained.
+``ppo-sb3`` (``SB3_KINDS``) is Stable-Baselines3's PPO on the benchmark's in-distribution task,
+shipped as its final model (``control.sb3_policy.export_sb3_policy``) with the same info.
 """
 
 from __future__ import annotations
@@ -37,6 +39,14 @@ KINDS = {
                  "static scenario; greedy", "static_freq_fast", ["--timesteps", "1638400"]),
     "ppo-freq-duration": ("PPO, frequency + duration heads (favbot/FAVbotDuration-v0), trained on the "
                           "static scenario; greedy", "static_duration_fast", []),
+}
+#: SB3 kinds: kind -> (description, train arguments); trained with favbot-rl train --algo ...,
+#: shipped as the run's final model (an SB3 run keeps only its latest save, so no selection)
+SB3_KINDS = {
+    "ppo-sb3": ("Stable-Baselines3 PPO (CnnPolicy with SmallImageCNN, 32 envs), frequency + duration "
+                "(favbot/Bench-Static-v0: the leaderboard's in-distribution task), 1 M env steps; greedy, "
+                "its network run in JAX (favbot_rl.control.sb3_policy)",
+                ["--algo", "ppo-sb3", "--env", "favbot/Bench-Static-v0", "--timesteps", "1000000"]),
 }
 VALIDATION = dict(episodes=300, seed=5000, scenario="static")
 #: kinds validated on their training distribution of robots (the policy's own env and scenario:
@@ -70,7 +80,61 @@ def select(run: Path, last: int, on_training: bool = False) -> tuple[Path, list[
     return run / "checkpoints" / f"{best['checkpoint']}.npz", rows
 
 
+def sb3_learning_curve(run: Path) -> list[dict]:
+    """The run's TensorBoard scalars (episode success, time; SB3's rollout means) by env step."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    rows: dict[int, dict] = {}
+    for f in sorted((run / "tb").rglob("events.out.tfevents.*")):
+        acc = EventAccumulator(str(f))
+        acc.Reload()
+        for tag in ("episode/success", "episode/time_s", "rollout/ep_rew_mean", "time/fps"):
+            if tag in acc.Tags()["scalars"]:
+                for e in acc.Scalars(tag):
+                    rows.setdefault(int(e.step), {"env_steps": int(e.step)})[tag] = float(e.value)
+    return [rows[k] for k in sorted(rows)]
+
+
+def ship_sb3(kind: str, seed: int, runs: Path) -> dict:
+    from favbot_rl.agents.sb3_train import saved_config, verify_run
+    from favbot_rl.control.sb3_policy import export_sb3_policy
+    from favbot_rl.io import atomic_write_json
+
+    description, extra = SB3_KINDS[kind]
+    run = runs / f"{kind}-seed{seed}"
+    target = int(extra[extra.index("--timesteps") + 1])
+    done = saved_config(run) is not None and (run / "sb3" / "manifest.json").exists() \
+        and verify_run(run)["step"] >= target
+    if not done:
+        t0 = time.perf_counter()
+        if cli(["train", *extra, "--seed", str(seed), "--out", str(run)]) != 0:
+            raise SystemExit(f"training {run} failed")
+        print(f"{kind} seed {seed}: trained in {time.perf_counter() - t0:.0f} s", flush=True)
+    name = kind if seed == 0 else f"{kind}-seed{seed}"
+    ctrl, pol = policy_controller(run)
+    val = evaluate(ctrl, "set1", VALIDATION["episodes"], VALIDATION["seed"], VALIDATION["scenario"], pol.env_cfg)
+    held = evaluate(ctrl, "set1", HELD_OUT["episodes"], HELD_OUT["seed"], HELD_OUT["scenario"], pol.env_cfg)
+    set1 = evaluate("table", "set1", HELD_OUT["episodes"], HELD_OUT["seed"], HELD_OUT["scenario"])
+    info = {"description": description, "kind": kind, "train_seed": seed, "model": held["model"],
+            "trained_with": " ".join(["favbot-rl train", *extra, "--seed", str(seed), "--out RUN"]),
+            "checkpoint": f"final ({pol.info['step']} env steps)",
+            "checkpoint_selection": "none: the run's final model (an SB3 run keeps only its latest save)",
+            "validation": [{"checkpoint": "final", "success": val["success_rate"]["mean"],
+                            "mission_time_s": val["mission_time_s"]["mean"]}],
+            "held_out_evaluation": {
+                "command": f"favbot-rl evaluate --controller policy --policy {name} --episodes "
+                           f"{HELD_OUT['episodes']} --seed {HELD_OUT['seed']} --scenario static --out OUT",
+                **HELD_OUT, "policy": _brief(held), "set1_same_episodes": _brief(set1)}}
+    out = export_sb3_policy(run, POLICY_ROOT / name, info)
+    atomic_write_json(out / "learning_curve.json", {"rows": sb3_learning_curve(run)})
+    print(f"shipped {name} ({pol.info['step']} steps): success {held['success_rate']['mean']:.3f}, "
+          f"{held['mission_time_s']['mean']:.1f} s vs Set 1 {set1['mission_time_s']['mean']:.1f} s", flush=True)
+    return info
+
+
 def ship(kind: str, seed: int, runs: Path, last: int) -> dict:
+    if kind in SB3_KINDS:
+        return ship_sb3(kind, seed, runs)
     description, config, extra = KINDS[kind]
     run = runs / f"{kind}-seed{seed}"
     train_cmd = ["train", "--config", config, "--seed", str(seed), "--out", str(run), *extra]
@@ -108,7 +172,8 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     # the adaptive kinds are trained and shipped only when asked for: none meets issue 14's
     # targets yet (experiments/results/adaptive/results.md)
-    ap.add_argument("--kinds", nargs="+", default=["ppo-freq", "ppo-freq-duration"], choices=list(KINDS))
+    ap.add_argument("--kinds", nargs="+", default=["ppo-freq", "ppo-freq-duration"],
+                    choices=list(KINDS) + list(SB3_KINDS))
     ap.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
     ap.add_argument("--runs", default="runs/ship")
     ap.add_argument("--last", type=int, default=5)

@@ -38,12 +38,13 @@ from typing import Literal
 from favbot_rl.agents.config import env_config_for
 from favbot_rl.config import ConfigError, load, save
 from favbot_rl.envs.config import EnvConfig, ScenarioConfig
-from favbot_rl.envs.registration import ENV_CONFIGS
+from favbot_rl.envs.registration import BENCHMARK_TASKS, ENV_CONFIGS
 from favbot_rl.io import atomic_write, atomic_write_json, sha256_file
 
 SB3_ALGOS = ("ppo-sb3", "dqn-sb3")
-#: env ids each algorithm trains on (DQN needs a single Discrete action: the flat variant)
-VALID_ENVS = {"ppo-sb3": ("favbot/FAVbot-v0", "favbot/FAVbotDuration-v0"),
+#: env ids each algorithm trains on (DQN needs a single Discrete action: the flat variant;
+#: PPO also the benchmark tasks, favbot/Bench-*-v0, MultiDiscrete frequency + duration)
+VALID_ENVS = {"ppo-sb3": ("favbot/FAVbot-v0", "favbot/FAVbotDuration-v0", *BENCHMARK_TASKS),
               "dqn-sb3": ("favbot/FAVbotDurationFlat-v0",)}
 #: default train config name per algorithm (configs/train/<name>.yaml)
 DEFAULT_SB3_CONFIGS = {"ppo-sb3": "ppo_sb3", "dqn-sb3": "dqn_sb3"}

@@ -54,9 +54,16 @@ def _policy(value: str):
                          f"directory or a shipped policy: config.yaml, checkpoints/ or params/); "
                          f"shipped policies: {shipped or 'none yet'}")
     try:
-        return load_policy(value)
+        pol = load_policy(value)
     except ValueError as exc:
         raise ValueError(f"--policy {value!r}: {exc}") from None
+    from favbot_rl.control.learned import is_sb3
+    if is_sb3(pol):
+        jax_ppo = [n for n in shipped if not is_sb3(load_policy(n))]
+        raise ValueError(f"--policy {value!r} is a Stable-Baselines3 policy ({pol.cfg.algo}); the C export "
+                         f"covers the JAX PPO's policies: a run of favbot-rl train --algo ppo-jax or one "
+                         f"of {jax_ppo}")
+    return pol
 
 
 def _cnn_path(value) -> Path:

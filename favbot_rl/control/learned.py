@@ -7,6 +7,8 @@ env config names). Two sources, one loader (``load_policy``):
 * a **run directory** (``favbot-rl train --out DIR``): ``config.yaml`` (the ``PPOConfig``),
   ``env_config.yaml`` and ``checkpoints/`` (the latest checkpoint's params are used; or
   give one checkpoint, ``DIR/checkpoints/ckpt_00000100.npz``);
+* an **SB3 run directory** (``favbot-rl train --algo ppo-sb3|dqn-sb3``) or shipped SB3 policy:
+  its greedy action rebuilt in JAX (``favbot_rl.control.sb3_policy``);
 * a **shipped policy** ``favbot_rl/data/policies/<name>/``: ``config.yaml``,
   ``env_config.yaml``, ``params/`` (a ``favbot_rl.agents.checkpoint`` directory holding only the
   network params), ``learning_curve.json`` and ``info.json`` (what it is, how it was trained
@@ -62,6 +64,11 @@ def shipped_policies() -> list[str]:
     return sorted(p.name for p in POLICY_ROOT.iterdir() if (p / "config.yaml").exists())
 
 
+def is_sb3(pol: LoadedPolicy) -> bool:
+    """A Stable-Baselines3 policy (``favbot_rl.control.sb3_policy``), not the JAX PPO's."""
+    return getattr(pol.cfg, "algo", None) in ("ppo-sb3", "dqn-sb3")
+
+
 def _network(cfg, env_cfg):
 
     return make_network(cfg, env_cfg)
@@ -108,10 +115,13 @@ def load_policy(name_or_path: str | Path) -> LoadedPolicy:
     if text in shipped_policies():
         directory, shipped = POLICY_ROOT / text, True
     elif path.is_dir() and (path / "config.yaml").exists():
-        directory, shipped = path, (path / "params").is_dir()
+        directory, shipped = path, (path / "params").is_dir() or (path / "sb3_policy.npz").is_file()
     else:
         raise ValueError(f"no policy {text!r}: not a shipped policy nor a run directory "
                          f"(config.yaml + checkpoints/); shipped policies: {shipped_policies()}")
+    from favbot_rl.control.sb3_policy import is_sb3_policy_dir, load_sb3_policy
+    if is_sb3_policy_dir(directory):          # an SB3 run or shipped SB3 policy (cfg: SB3Config)
+        return load_sb3_policy(directory, text if shipped and text in shipped_policies() else str(directory))
     cfg, env_cfg = _load_configs(directory)
     network = _network(cfg, env_cfg)
     params_t = _params_template(network, cfg, env_cfg)
@@ -193,6 +203,9 @@ def policy_controller(name_or_path: str | Path):
     """(``Controller`` with an ``act``, ``LoadedPolicy``) for ``favbot_rl.analysis.evaluate``;
     a recurrent policy's controller has ``init_memory`` (its GRU state, zeros per episode)."""
     pol = load_policy(name_or_path)
+    if is_sb3(pol):
+        from favbot_rl.control.sb3_policy import sb3_controller
+        return sb3_controller(pol), pol
     network = _network(pol.cfg, pol.env_cfg)
     init_memory = None
     if getattr(pol.cfg, "recurrent", False):

@@ -169,6 +169,10 @@ def _policy_env(name: str):
     else:
         raise ValueError(f"policy {name!r} is not a shipped policy nor a run directory "
                          f"(config.yaml + checkpoints/); shipped policies: {shipped_policies()}")
+    from favbot_rl.control.sb3_policy import is_sb3_policy_dir
+    if is_sb3_policy_dir(directory):            # an SB3 policy: its env config only (no PPOConfig)
+        from favbot_rl.envs.config import load_env_config
+        return load_env_config(directory / "env_config.yaml")
     return _load_configs(directory)[1]
 
 
