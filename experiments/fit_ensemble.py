@@ -15,6 +15,19 @@ table drawn from these stated uncertainties:
   swap sides with probability 1/2; 1, 3, 6, 10 and 12 kHz keep their magnitude drawn, sign
   kept, so the low band still alternates.
 
+A draw must itself be a reading of the paper: its ordering statements hold on the drawn table
+(``plausible``: 9 kHz the fastest, 59 kHz the fastest turn, Set 2's turns > 2x Set 1's), else
+it is drawn again; 87 % of raw draws are (1,000 draws, seed 0), most for a turn at 56-60 kHz
+faster than the printed 59 kHz one or an 11 kHz turn over half of 57 kHz's: a robot fitted to
+such a table meets the paper's facts only against its targets. And no
+1-12 kHz row but 5 kHz is drawn straighter than ``CURV_FLOOR`` (1 rad/m, a 1 m radius; a flatter
+row is raised to it, its sign kept): "5 kHz the straightest" is checked on 8-trial sweeps, whose
+5 kHz mean turn carries a sampling error of about 0.021 / sqrt(8) = 0.007 rad/s on the nominal
+robot (``omega_std`` at 5 kHz, 0.021-0.027 rad/s on seeds 0, 5 and 9), i.e. 0.002 rad/cm at
+3 cm/s; the nominal table's flattest rows (6 and 10 kHz, 0.005-0.007 rad/cm) leave little room.
+The members' fit (``SPEC``) also bounds the erratic modes' spread (``erratic_max_factor``,
+3.5x 5 kHz's; the paper asks 1.5x) so that 9 kHz CW and 11 kHz CCW survive an 8-trial mean.
+
 A member is kept when every paper feature holds on 3 seeds x 8 trials (``check``) and its
 noise-free maxima on a 0.01 kHz grid stay within 1.25 x the paper's (6.9 cm/s, 0.19 rad/s);
 its loss takes the sampling error of those 8-trial sweeps (``PaperFit.sweep_trials``); the
@@ -45,11 +58,37 @@ PRINTED = {paper.V_MAX_KHZ: "v", paper.W_MAX_KHZ: "omega"}
 SPREAD = 0.35
 CAP = 1.25          # a member's noise-free maxima on a 0.01 kHz grid: within 1.25 x the paper's
 CHECK_TRIALS = 8    # a member is checked on sweeps of 8 trials (3 seeds) ...
-SPEC = fit_robot.PaperFit(sweep_trials=CHECK_TRIALS)   # ... so its loss allows for their sampling error
+SPEC = fit_robot.PaperFit(sweep_trials=CHECK_TRIALS,    # ... so its loss allows for their sampling error
+                          erratic_max_factor=3.5)
+CURV_FLOOR = 0.01   # rad/cm: no 1-12 kHz row but 5 kHz straighter than a 1 m radius (module doc)
+MAX_REDRAWS = 1000
+
+
+def plausible(t: calibrate.Sweep) -> list[str]:
+    """The paper's ordering statements a target table breaks (empty: none)."""
+    idx = {int(f): i for i, f in enumerate(t.freq_khz)}
+    v, w = np.asarray(t.v), np.asarray(t.omega)
+    rows = np.arange(len(v))
+    broken = []
+    if v[idx[paper.V_MAX_KHZ]] <= np.max(v[rows != idx[paper.V_MAX_KHZ]]):
+        broken.append("9 kHz the fastest")
+    if abs(w[idx[paper.W_MAX_KHZ]]) <= np.max(np.abs(w[rows != idx[paper.W_MAX_KHZ]])):
+        broken.append("59 kHz the fastest turn")
+    if min(abs(w[idx[57]]), abs(w[idx[59]])) < 2.0 * max(abs(w[idx[9]]), abs(w[idx[11]])):
+        broken.append("Set 2's turns > 2x Set 1's")
+    return broken
 
 
 def draw_targets(base: calibrate.Sweep, rng: np.random.Generator) -> calibrate.Sweep:
-    """One plausible target table (see the module doc)."""
+    """One plausible target table (see the module doc): drawn until ``plausible`` holds."""
+    for _ in range(MAX_REDRAWS):
+        t = _draw_once(base, rng)
+        if not plausible(t):
+            return t
+    raise RuntimeError(f"no plausible target table in {MAX_REDRAWS} draws (SPREAD={SPREAD})")
+
+
+def _draw_once(base: calibrate.Sweep, rng: np.random.Generator) -> calibrate.Sweep:
     v_t, v_l, w = base.v_t.copy(), base.v_l.copy(), base.omega.copy()
     for i, f in enumerate(base.freq_khz):
         if f in paper.DEAD_KHZ:
@@ -63,7 +102,12 @@ def draw_targets(base: calibrate.Sweep, rng: np.random.Generator) -> calibrate.S
     for a, b in ((4, 7), (2, 8)):
         if rng.random() < 0.5:
             w[idx[a]], w[idx[b]] = -w[idx[a]], -w[idx[b]]
-    return calibrate.Sweep(base.freq_khz, np.hypot(v_t, v_l), v_t, v_l, w)
+    v = np.hypot(v_t, v_l)
+    for f in range(1, 13):           # no row but 5 kHz straighter than the floor, sign kept
+        i = idx[f]
+        if f != paper.STRAIGHTEST_KHZ and abs(w[i]) < CURV_FLOOR * v[i]:
+            w[i] = np.copysign(CURV_FLOOR * v[i], w[i] if w[i] != 0 else 1.0)
+    return calibrate.Sweep(base.freq_khz, v, v_t, v_l, w)
 
 
 def to_csv(t: calibrate.Sweep, note: str) -> str:

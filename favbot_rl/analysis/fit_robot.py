@@ -70,6 +70,10 @@ class PaperFit:
     sensitive_khz: tuple[int, ...] = (9, 10, 11)   # the erratic modes: above the bounce threshold
     bounce_weight: float = 30.0     # the erratic modes above it, the others below
     erratic_factor: float = 2.2     # the sweep's omega spread at 9-11 kHz over that at 5 kHz (the paper: 1.5)
+    # and at most this (None: no bound). The paper states 9 kHz CW and 11 kHz CCW *and* that
+    # 9-11 kHz are erratic: a spread many times the mean turn (the nominal robot's 9 kHz: 0.115
+    # rad/s against a mean of -0.05) flips the sign of an 8-trial sweep's mean on some seeds
+    erratic_max_factor: float | None = None
     turns_weight: float = 0.3       # Set 1's turn signs beyond the sampling error of a sweep
     band_weight: float = 0.2        # the unprinted speeds within a factor of 2 of the table's
     noisy_facts_weight: float = 2.0  # the facts on the noisy mean of the sweep trials (what a sweep measures)
@@ -187,6 +191,10 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
         omega_std = jnp.sqrt(jnp.var(noisy[..., 2], axis=0) + jnp.mean(rate, axis=0) * _TRIAL_EFF)[order]
         erratic = sum(_hinge((spec.erratic_factor * omega_std[paper.STRAIGHTEST_KHZ - 1] - omega_std[f - 1]) / 0.02)
                       for f in spec.sensitive_khz)
+        if spec.erratic_max_factor is not None:
+            erratic = erratic + sum(
+                _hinge((omega_std[f - 1] - spec.erratic_max_factor * omega_std[paper.STRAIGHTEST_KHZ - 1]) / 0.02)
+                for f in spec.sensitive_khz)
         # 5 kHz the straightest as a sweep of ``sweep_trials`` trials sees it: its mean omega
         # carries the sampling error of the trials (std / sqrt(trials)), every other 1-12 kHz row its mean
         low = jnp.arange(12)

@@ -44,3 +44,23 @@ def test_fewer_sweep_trials_only_tighten_the_sampling_terms():
         else:
             assert b == pytest.approx(a, rel=1e-6, abs=1e-9), (name, a, b)
     assert float(t2["straight_noisy"]) + float(t2["turns_noisy"]) > float(t16["straight_noisy"]) + float(t16["turns_noisy"])
+
+
+@pytest.mark.slow
+def test_erratic_max_factor_bounds_the_erratic_modes_spread():
+    """``PaperFit.erratic_max_factor``: the nominal robot's 9-11 kHz spread is several times its
+    5 kHz spread, so a bound of 2.5x adds to the ``erratic`` term and no other; no bound (the
+    default) leaves it as it was."""
+    cfg = load_robot("favbot")
+    base = cfg.params()
+    spec = dataclasses.replace(fit_robot.PaperFit(), n_perturb=8)
+    bounded = dataclasses.replace(spec, erratic_max_factor=2.5)
+    v = calibrate._to_vars(base, spec.q_range)
+    t0 = jax.jit(fit_robot.make_loss(TARGETS, base, spec, terms=True))(v, float(cfg.softness))
+    t1 = jax.jit(fit_robot.make_loss(TARGETS, base, bounded, terms=True))(v, float(cfg.softness))
+    for name in t0:
+        a, b = float(t0[name]), float(t1[name])
+        if name == "erratic":
+            assert b > a + 1e-3, (a, b)
+        else:
+            assert b == pytest.approx(a, rel=1e-6, abs=1e-9), (name, a, b)
