@@ -81,7 +81,8 @@ def select(run: Path, last: int, on_training: bool = False) -> tuple[Path, list[
 
 
 def sb3_learning_curve(run: Path) -> list[dict]:
-    """The run's TensorBoard scalars (episode success, time; SB3's rollout means) by env step."""
+    """The run's TensorBoard scalars (episode success, time; SB3's rollout means) by env step,
+    about 100 rows evenly spaced, and the last."""
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
     rows: dict[int, dict] = {}
@@ -92,7 +93,11 @@ def sb3_learning_curve(run: Path) -> list[dict]:
             if tag in acc.Tags()["scalars"]:
                 for e in acc.Scalars(tag):
                     rows.setdefault(int(e.step), {"env_steps": int(e.step)})[tag] = float(e.value)
-    return [rows[k] for k in sorted(rows)]
+    out = [rows[k] for k in sorted(rows)]
+    thin = out[::max(1, len(out) // 100)]
+    if out and thin[-1] is not out[-1]:
+        thin.append(out[-1])
+    return thin
 
 
 def ship_sb3(kind: str, seed: int, runs: Path) -> dict:

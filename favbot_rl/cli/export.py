@@ -57,9 +57,10 @@ def _policy(value: str):
         pol = load_policy(value)
     except ValueError as exc:
         raise ValueError(f"--policy {value!r}: {exc}") from None
-    from favbot_rl.control.learned import is_sb3
+    from favbot_rl.control.learned import POLICY_ROOT, is_sb3
+    from favbot_rl.control.sb3_policy import is_sb3_policy_dir
     if is_sb3(pol):
-        jax_ppo = [n for n in shipped if not is_sb3(load_policy(n))]
+        jax_ppo = [n for n in shipped if not is_sb3_policy_dir(POLICY_ROOT / n)]
         raise ValueError(f"--policy {value!r} is a Stable-Baselines3 policy ({pol.cfg.algo}); the C export "
                          f"covers the JAX PPO's policies: a run of favbot-rl train --algo ppo-jax or one "
                          f"of {jax_ppo}")

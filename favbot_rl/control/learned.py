@@ -119,9 +119,11 @@ def load_policy(name_or_path: str | Path) -> LoadedPolicy:
     else:
         raise ValueError(f"no policy {text!r}: not a shipped policy nor a run directory "
                          f"(config.yaml + checkpoints/); shipped policies: {shipped_policies()}")
-    from favbot_rl.control.sb3_policy import is_sb3_policy_dir, load_sb3_policy
+    from favbot_rl.control.sb3_policy import is_sb3_policy_dir, load_sb3
     if is_sb3_policy_dir(directory):          # an SB3 run or shipped SB3 policy (cfg: SB3Config)
-        return load_sb3_policy(directory, text if shipped and text in shipped_policies() else str(directory))
+        params, cfg, env_cfg, info = load_sb3(directory)
+        name = text if shipped and text in shipped_policies() else str(directory)
+        return LoadedPolicy(name=name, params=params, cfg=cfg, env_cfg=env_cfg, info=info)
     cfg, env_cfg = _load_configs(directory)
     network = _network(cfg, env_cfg)
     params_t = _params_template(network, cfg, env_cfg)
@@ -203,9 +205,14 @@ def policy_controller(name_or_path: str | Path):
     """(``Controller`` with an ``act``, ``LoadedPolicy``) for ``favbot_rl.analysis.evaluate``;
     a recurrent policy's controller has ``init_memory`` (its GRU state, zeros per episode)."""
     pol = load_policy(name_or_path)
-    if is_sb3(pol):
-        from favbot_rl.control.sb3_policy import sb3_controller
-        return sb3_controller(pol), pol
+    if is_sb3(pol):                           # its network in JAX: greedy on the frame
+        from favbot_rl.control.sb3_policy import greedy_sb3_action
+        act_sb3 = greedy_sb3_action(pol.cfg.algo, pol.env_cfg.action_mode, _greedy_decoder(pol.env_cfg))
+
+        def sb3_act(env, state, params, key):
+            return act_sb3(params, state.obs)
+        return Controller(name=f"policy:{pol.name}", classify=oracle_classify, params=pol.params,
+                          act=sb3_act), pol
     network = _network(pol.cfg, pol.env_cfg)
     init_memory = None
     if getattr(pol.cfg, "recurrent", False):

@@ -114,12 +114,12 @@ def split_heads(lg: jnp.ndarray, action_mode: str) -> tuple[jnp.ndarray, ...]:
     return tuple(jnp.split(lg, cuts, axis=-1))
 
 
-def load_sb3_policy(directory: str | Path, name: str):
-    """``LoadedPolicy`` of an SB3 run directory or shipped SB3 policy (see the module doc)."""
+def load_sb3(directory: str | Path) -> tuple[dict[str, Any], Any, Any, dict]:
+    """``(params, SB3Config, EnvConfig, info)`` of an SB3 run directory or shipped SB3 policy
+    (see the module doc); ``control.learned.load_policy`` wraps them as a ``LoadedPolicy``."""
     import json
 
     from favbot_rl.agents.sb3_train import load_sb3_config, verify_run
-    from favbot_rl.control.learned import LoadedPolicy
     from favbot_rl.envs.config import load_env_config
     from favbot_rl.io import sha256_file
 
@@ -141,27 +141,19 @@ def load_sb3_policy(directory: str | Path, name: str):
         manifest = verify_run(d)                      # sha256 of every file, before anything is read
         tensors = load_file(str(manifest["files"]["model"]))
         info = {**info, "step": int(manifest["step"])}
-    params = structure(_policy_tensors(tensors, cfg.algo), cfg.algo)
-    return LoadedPolicy(name=name, params=params, cfg=cfg, env_cfg=env_cfg, info=info)
+    if env_cfg.observation != "pixels":
+        raise ValueError(f"SB3 policy {d}: observation {env_cfg.observation!r}; only 'pixels' is supported")
+    return structure(_policy_tensors(tensors, cfg.algo), cfg.algo), cfg, env_cfg, info
 
 
-def sb3_controller(pol):
-    """The ``Controller`` of a loaded SB3 policy: greedy, on the env's frame."""
-    from favbot_rl.control.learned import _greedy_decoder
-    from favbot_rl.control.table import Controller, oracle_classify
-
-    if pol.env_cfg.observation != "pixels":
-        raise ValueError(f"SB3 policy {pol.name}: observation {pol.env_cfg.observation!r}; only 'pixels' is supported")
-    algo, mode = pol.cfg.algo, pol.env_cfg.action_mode
-    decode = _greedy_decoder(pol.env_cfg)
-
-    def controller_act(env, state, params, key):
-        obs = state.obs
+def greedy_sb3_action(algo: str, action_mode: str, decode):
+    """``act(params, obs uint8 (..., 30, 40)) -> int32 (..., 2)``: the greedy action of each
+    dimension, as ``decode`` (``control.learned``'s, per action mode) makes it an env action."""
+    def act(params, obs):
         flat = obs.reshape((-1,) + obs.shape[-2:])
-        a = decode(split_heads(logits(params, flat, algo), mode))
+        a = decode(split_heads(logits(params, flat, algo), action_mode))
         return a.reshape(obs.shape[:-2] + (2,))
-    return Controller(name=f"policy:{pol.name}", classify=oracle_classify, params=pol.params,
-                      act=controller_act)
+    return act
 
 
 def export_sb3_policy(run_dir: str | Path, out: str | Path, info: dict | None = None) -> Path:
@@ -173,18 +165,18 @@ def export_sb3_policy(run_dir: str | Path, out: str | Path, info: dict | None = 
     from safetensors.numpy import load_file
 
     run_dir, out = Path(run_dir), Path(out)
-    pol = load_sb3_policy(run_dir, str(run_dir))
+    _, cfg, env_cfg, _ = load_sb3(run_dir)
     manifest = verify_run(run_dir)
-    tensors = _policy_tensors(load_file(str(manifest["files"]["model"])), pol.cfg.algo)
+    tensors = _policy_tensors(load_file(str(manifest["files"]["model"])), cfg.algo)
     out.mkdir(parents=True, exist_ok=True)
-    save(pol.cfg, out / "config.yaml")
-    save(pol.env_cfg, out / "env_config.yaml")
+    save(cfg, out / "config.yaml")
+    save(env_cfg, out / "env_config.yaml")
 
     def write(tmp: str) -> None:
         with open(tmp, "wb") as fh:
             np.savez(fh, **tensors)
     path = atomic_write(out / SHIPPED_FILE, write)
-    info = {**(info or {}), "algo": pol.cfg.algo, "step": int(manifest["step"]), "from": str(run_dir),
+    info = {**(info or {}), "algo": cfg.algo, "step": int(manifest["step"]), "from": str(run_dir),
             "sha256": sha256_file(path)}
     atomic_write_json(out / "info.json", info)
     return out

@@ -64,7 +64,7 @@ def test_jax_greedy_action_is_sb3_predict(tmp_path, algo, env_id):
             np.testing.assert_allclose(np.asarray(lg), model.q_net(obs_t).numpy(), rtol=1e-4, atol=1e-4)
 
 
-def test_shipped_copy_acts_the_same_and_is_checked(tmp_path):
+def test_shipped_copy_acts_the_same_and_is_checked(tmp_path, capsys):
     run, model, venv = _run_dir(tmp_path, "ppo-sb3", "favbot/Bench-Static-v0")
     ship = sb3_policy.export_sb3_policy(run, tmp_path / "shipped", {"kind": "ppo-sb3", "train_seed": 3})
     a, b = load_policy(run), load_policy(ship)
@@ -72,6 +72,11 @@ def test_shipped_copy_acts_the_same_and_is_checked(tmp_path):
     frames = _frames(venv.venv)[..., 0]
     np.testing.assert_array_equal(np.asarray(sb3_policy.logits(a.params, frames, "ppo-sb3")),
                                   np.asarray(sb3_policy.logits(b.params, frames, "ppo-sb3")))
+    # the C export covers the JAX PPO's networks only: refused in one line, nothing written
+    from favbot_rl.cli import main as cli
+    assert cli(["export", "--policy", str(ship), "--out", str(tmp_path / "c")]) == 2
+    assert not (tmp_path / "c").exists()
+    assert "is a Stable-Baselines3 policy (ppo-sb3)" in capsys.readouterr().err
     # a changed tensor file is refused, naming it
     with np.load(ship / sb3_policy.SHIPPED_FILE) as z:
         t = {k: z[k] for k in z.files}

@@ -1,0 +1,35 @@
+algo: ppo-sb3
+env_id: favbot/Bench-Static-v0
+scenario: null
+max_time_s: null
+seed: 1
+total_timesteps: 1000000
+num_envs: 32
+torch_threads: 1
+learning_rate: 0.0003
+gamma: 0.99
+batch_size: 256
+max_grad_norm: 0.5
+features_dim: 64
+channels:
+- 16
+- 32
+net_arch:
+- 64
+n_steps: 64
+n_epochs: 4
+gae_lambda: 0.95
+clip_range: 0.2
+ent_coef: 0.01
+vf_coef: 0.5
+buffer_size: 50000
+learning_starts: 1000
+train_freq: 4
+gradient_steps: 1
+target_update_interval: 1000
+tau: 1.0
+exploration_fraction: 0.2
+exploration_initial_eps: 1.0
+exploration_final_eps: 0.05
+save_replay_buffer: false
+checkpoint_every: 100000
