@@ -59,7 +59,7 @@ SPREAD = 0.35
 CAP = 1.25          # a member's noise-free maxima on a 0.01 kHz grid: within 1.25 x the paper's
 CHECK_TRIALS = 8    # a member is checked on sweeps of 8 trials (3 seeds) ...
 SPEC = fit_robot.PaperFit(sweep_trials=CHECK_TRIALS,    # ... so its loss allows for their sampling error
-                          erratic_max_factor=3.5)
+                          erratic_max_factor=3.5, dead_margin=0.45, still_trials_weight=3.0)
 CURV_FLOOR = 0.01   # rad/cm: no 1-12 kHz row but 5 kHz straighter than a 1 m radius (module doc)
 MAX_REDRAWS = 1000
 
@@ -156,7 +156,7 @@ def main(argv=None) -> dict:
             atomic_write_text(out / f"{name}.targets.csv", to_csv(
                 targets, f"ensemble {name}: targets drawn by experiments/fit_ensemble.py (seed {args.seed}, draw {draw})"))
             kept.append(name)
-    report = {"seed": args.seed, "n": args.n, "kept": kept, "draws": tried,
+    report = {"seed": args.seed, "n": args.n, "starts": args.starts, "steps": args.steps, "kept": kept, "draws": tried,
               "seconds": time.perf_counter() - t0}
     atomic_write_json(args.report, report)
     print(f"kept {len(kept)} of {len(tried)} draws -> {out}")

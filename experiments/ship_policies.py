@@ -1,7 +1,7 @@
 """Train, select and ship the learned policies (``favbot_rl/data/policies/``).
 
     JAX_PLATFORMS=cpu python experiments/ship_policies.py [--kinds ppo-freq ppo-freq-duration
-        ppo-adaptive ppo-randomised-duration ppo-sb3]
+        ppo-adaptive ppo-randomised-duration ppo-wide-duration ppo-sb3]
         [--seeds 0 1 2] [--runs runs/ship] [--last 5]
 
 For each kind and training seed: ``favbot-rl train`` with the kind's config (``KINDS``);
@@ -39,6 +39,9 @@ KINDS = {
                  "static scenario; greedy", "static_freq_fast", ["--timesteps", "1638400"]),
     "ppo-freq-duration": ("PPO, frequency + duration heads (favbot/FAVbotDuration-v0), trained on the "
                           "static scenario; greedy", "static_duration_fast", []),
+    "ppo-wide-duration": ("PPO, frequency + duration heads, trained on the benchmark's training task "
+                          "favbot/Bench-Train-v0 (the star at any bearing, 20-90 cm: static, far, other side "
+                          "and in view; configs/train/wide_duration.yaml); greedy", "wide_duration", []),
 }
 #: SB3 kinds: kind -> (description, train arguments); trained with favbot-rl train --algo ...,
 #: shipped as the run's final model (an SB3 run keeps only its latest save, so no selection)
@@ -49,9 +52,10 @@ SB3_KINDS = {
                 ["--algo", "ppo-sb3", "--env", "favbot/Bench-Static-v0", "--timesteps", "1000000"]),
 }
 VALIDATION = dict(episodes=300, seed=5000, scenario="static")
-#: kinds validated on their training distribution of robots (the policy's own env and scenario:
-#: shifted resonances, both floors, the tolerances), not on the nominal robot's static scenario
-VALIDATE_ON_TRAINING = ("ppo-adaptive", "ppo-randomised-duration")
+#: kinds validated on their training distribution (the policy's own env and scenario: for the
+#: adaptive kinds shifted resonances, both floors, the tolerances; for ppo-wide-duration the star
+#: at any bearing, 20-90 cm), not on the nominal robot's static scenario
+VALIDATE_ON_TRAINING = ("ppo-adaptive", "ppo-randomised-duration", "ppo-wide-duration")
 HELD_OUT = dict(episodes=1000, seed=1000, scenario="static")
 
 

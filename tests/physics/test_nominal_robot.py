@@ -2,6 +2,7 @@
 loss's allowance for a sweep's sampling error."""
 
 import dataclasses
+import functools
 
 import jax
 import numpy as np
@@ -24,26 +25,37 @@ def test_nominal_has_no_hidden_peak():
     assert abs(c["max_abs_omega_khz"] - paper.W_MAX_KHZ) < 0.5, c
 
 
+@functools.lru_cache(maxsize=None)
+def _terms(**changes) -> dict:
+    """The fit loss's weighted terms on the shipped nominal robot, 8 draws, with ``changes`` to
+    the default ``PaperFit`` (the same draws for every spec: the loss's seed is fixed)."""
+    cfg = load_robot("favbot")
+    base = cfg.params()
+    spec = dataclasses.replace(fit_robot.PaperFit(), n_perturb=8, **changes)
+    v = calibrate._to_vars(base, spec.q_range)
+    t = jax.jit(fit_robot.make_loss(TARGETS, base, spec, terms=True))(v, float(cfg.softness))
+    return {k: float(x) for k, x in t.items()}
+
+
+def _only_changed(t0: dict, t1: dict, changed: tuple[str, ...]) -> None:
+    """Every term of ``t0`` is in ``t1`` unchanged, but those in ``changed``."""
+    for name, a in t0.items():
+        b = t1[name]
+        assert np.isfinite(a) and np.isfinite(b), name
+        if name not in changed:
+            assert b == pytest.approx(a, rel=1e-6, abs=1e-9), (name, a, b)
+
+
 @pytest.mark.slow
 def test_fewer_sweep_trials_only_tighten_the_sampling_terms():
     """``PaperFit.sweep_trials``: a sweep of fewer trials has a larger sampling error, which can
     only raise the two terms that allow for it (5 kHz straightness, 9 / 11 kHz signs); every
     other term is the same on the same draws."""
-    cfg = load_robot("favbot")
-    base = cfg.params()
-    spec16 = dataclasses.replace(fit_robot.PaperFit(), n_perturb=8)
-    spec2 = dataclasses.replace(spec16, sweep_trials=2)
-    v = calibrate._to_vars(base, spec16.q_range)
-    t16 = jax.jit(fit_robot.make_loss(TARGETS, base, spec16, terms=True))(v, float(cfg.softness))
-    t2 = jax.jit(fit_robot.make_loss(TARGETS, base, spec2, terms=True))(v, float(cfg.softness))
-    for name in t16:
-        a, b = float(t16[name]), float(t2[name])
-        assert np.isfinite(a) and np.isfinite(b), name
-        if name in ("straight_noisy", "turns_noisy"):
-            assert b >= a, (name, a, b)
-        else:
-            assert b == pytest.approx(a, rel=1e-6, abs=1e-9), (name, a, b)
-    assert float(t2["straight_noisy"]) + float(t2["turns_noisy"]) > float(t16["straight_noisy"]) + float(t16["turns_noisy"])
+    t16, t2 = _terms(), _terms(sweep_trials=2)
+    sampling = ("straight_noisy", "turns_noisy")
+    _only_changed(t16, t2, sampling)
+    assert all(t2[n] >= t16[n] for n in sampling), (t16, t2)
+    assert sum(t2[n] for n in sampling) > sum(t16[n] for n in sampling)
 
 
 @pytest.mark.slow
@@ -51,16 +63,18 @@ def test_erratic_max_factor_bounds_the_erratic_modes_spread():
     """``PaperFit.erratic_max_factor``: the nominal robot's 9-11 kHz spread is several times its
     5 kHz spread, so a bound of 2.5x adds to the ``erratic`` term and no other; no bound (the
     default) leaves it as it was."""
-    cfg = load_robot("favbot")
-    base = cfg.params()
-    spec = dataclasses.replace(fit_robot.PaperFit(), n_perturb=8)
-    bounded = dataclasses.replace(spec, erratic_max_factor=2.5)
-    v = calibrate._to_vars(base, spec.q_range)
-    t0 = jax.jit(fit_robot.make_loss(TARGETS, base, spec, terms=True))(v, float(cfg.softness))
-    t1 = jax.jit(fit_robot.make_loss(TARGETS, base, bounded, terms=True))(v, float(cfg.softness))
-    for name in t0:
-        a, b = float(t0[name]), float(t1[name])
-        if name == "erratic":
-            assert b > a + 1e-3, (a, b)
-        else:
-            assert b == pytest.approx(a, rel=1e-6, abs=1e-9), (name, a, b)
+    t0, t1 = _terms(), _terms(erratic_max_factor=2.5)
+    _only_changed(t0, t1, ("erratic",))
+    assert t1["erratic"] > t0["erratic"] + 1e-3, (t0["erratic"], t1["erratic"])
+
+
+@pytest.mark.slow
+def test_still_trials_weight_adds_one_term():
+    """``PaperFit.still_trials_weight``: off by default (no such term, the nominal fit's loss
+    unchanged); on, one more term, the no-motion rows' motion on the sweep trials, and every
+    other term as it was."""
+    t0, t1 = _terms(), _terms(still_trials_weight=3.0)
+    assert "still_trials" not in t0
+    assert set(t1) == set(t0) | {"still_trials"}
+    _only_changed(t0, t1, ())
+    assert t1["still_trials"] >= 0.0
