@@ -42,6 +42,7 @@ from favbot_rl.agents import checkpoint, ppo
 from favbot_rl.agents.config import load_ppo_config, resolve_env_config
 from favbot_rl.agents.networks import make_network
 from favbot_rl.config import DATA_ROOT, save
+from favbot_rl.control.sb3_policy import greedy_sb3_action, is_sb3_policy_dir, load_sb3
 from favbot_rl.control.table import Controller, mode_actions, oracle_classify
 from favbot_rl.envs.config import OBS_VECTOR_SIZE, load_env_config
 from favbot_rl.io import atomic_write_json
@@ -119,7 +120,6 @@ def load_policy(name_or_path: str | Path) -> LoadedPolicy:
     else:
         raise ValueError(f"no policy {text!r}: not a shipped policy nor a run directory "
                          f"(config.yaml + checkpoints/); shipped policies: {shipped_policies()}")
-    from favbot_rl.control.sb3_policy import is_sb3_policy_dir, load_sb3
     if is_sb3_policy_dir(directory):          # an SB3 run or shipped SB3 policy (cfg: SB3Config)
         params, cfg, env_cfg, info = load_sb3(directory)
         name = text if shipped and text in shipped_policies() else str(directory)
@@ -206,7 +206,6 @@ def policy_controller(name_or_path: str | Path):
     a recurrent policy's controller has ``init_memory`` (its GRU state, zeros per episode)."""
     pol = load_policy(name_or_path)
     if is_sb3(pol):                           # its network in JAX: greedy on the frame
-        from favbot_rl.control.sb3_policy import greedy_sb3_action
         act_sb3 = greedy_sb3_action(pol.cfg.algo, pol.env_cfg.action_mode, _greedy_decoder(pol.env_cfg))
 
         def sb3_act(env, state, params, key):

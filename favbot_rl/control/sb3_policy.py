@@ -32,14 +32,20 @@ not needed to act). Two sources:
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any
 
 import jax
 import jax.numpy as jnp
 import numpy as np
+from safetensors.numpy import load_file
 
 from favbot_rl.actuation import ACTION_NVEC
+from favbot_rl.agents.sb3_train import MODEL_FILE, load_sb3_config, verify_run
+from favbot_rl.config import save
+from favbot_rl.envs.config import load_env_config
+from favbot_rl.io import atomic_write, atomic_write_json, sha256_file
 
 SHIPPED_FILE = "sb3_policy.npz"       #: a shipped SB3 policy's tensors
 _PPO_PREFIXES = ("pi_features_extractor.", "mlp_extractor.policy_net.", "action_net.")
@@ -48,8 +54,6 @@ _DQN_PREFIXES = ("q_net.features_extractor.", "q_net.q_net.")
 
 def is_sb3_policy_dir(directory: str | Path) -> bool:
     """An SB3 run directory of this package, or a shipped SB3 policy."""
-    from favbot_rl.agents.sb3_train import MODEL_FILE
-
     d = Path(directory)
     return (d / MODEL_FILE).exists() or (d / SHIPPED_FILE).exists()
 
@@ -114,16 +118,10 @@ def split_heads(lg: jnp.ndarray, action_mode: str) -> tuple[jnp.ndarray, ...]:
     return tuple(jnp.split(lg, cuts, axis=-1))
 
 
-def load_sb3(directory: str | Path) -> tuple[dict[str, Any], Any, Any, dict]:
-    """``(params, SB3Config, EnvConfig, info)`` of an SB3 run directory or shipped SB3 policy
-    (see the module doc); ``control.learned.load_policy`` wraps them as a ``LoadedPolicy``."""
-    import json
-
-    from favbot_rl.agents.sb3_train import load_sb3_config, verify_run
-    from favbot_rl.envs.config import load_env_config
-    from favbot_rl.io import sha256_file
-
-    d = Path(directory)
+def _read(d: Path) -> tuple[dict[str, np.ndarray], Any, Any, dict]:
+    """``(tensors, SB3Config, EnvConfig, info)`` of an SB3 run directory (its files checked
+    against the manifest's sha256 before anything is read; ``info["step"]`` its saved step) or
+    a shipped SB3 policy (its tensors against ``info.json``'s sha256)."""
     cfg = load_sb3_config(d / "config.yaml")
     env_cfg = load_env_config(d / "env_config.yaml")
     info_path = d / "info.json"
@@ -136,14 +134,19 @@ def load_sb3(directory: str | Path) -> tuple[dict[str, Any], Any, Any, dict]:
         with np.load(d / SHIPPED_FILE, allow_pickle=False) as z:
             tensors = {k: z[k] for k in z.files}
     else:
-        from safetensors.numpy import load_file
-
         manifest = verify_run(d)                      # sha256 of every file, before anything is read
         tensors = load_file(str(manifest["files"]["model"]))
         info = {**info, "step": int(manifest["step"])}
     if env_cfg.observation != "pixels":
         raise ValueError(f"SB3 policy {d}: observation {env_cfg.observation!r}; only 'pixels' is supported")
-    return structure(_policy_tensors(tensors, cfg.algo), cfg.algo), cfg, env_cfg, info
+    return _policy_tensors(tensors, cfg.algo), cfg, env_cfg, info
+
+
+def load_sb3(directory: str | Path) -> tuple[dict[str, Any], Any, Any, dict]:
+    """``(params, SB3Config, EnvConfig, info)`` of an SB3 run directory or shipped SB3 policy
+    (see the module doc); ``control.learned.load_policy`` wraps them as a ``LoadedPolicy``."""
+    tensors, cfg, env_cfg, info = _read(Path(directory))
+    return structure(tensors, cfg.algo), cfg, env_cfg, info
 
 
 def greedy_sb3_action(algo: str, action_mode: str, decode):
@@ -159,15 +162,10 @@ def greedy_sb3_action(algo: str, action_mode: str, decode):
 def export_sb3_policy(run_dir: str | Path, out: str | Path, info: dict | None = None) -> Path:
     """Write a shipped SB3 policy directory ``out`` from an SB3 run directory (its saved model):
     the configs, the policy tensors (``sb3_policy.npz``) and ``info.json`` with their sha256."""
-    from favbot_rl.agents.sb3_train import verify_run
-    from favbot_rl.config import save
-    from favbot_rl.io import atomic_write, atomic_write_json, sha256_file
-    from safetensors.numpy import load_file
-
     run_dir, out = Path(run_dir), Path(out)
-    _, cfg, env_cfg, _ = load_sb3(run_dir)
-    manifest = verify_run(run_dir)
-    tensors = _policy_tensors(load_file(str(manifest["files"]["model"])), cfg.algo)
+    if (run_dir / SHIPPED_FILE).exists():
+        raise ValueError(f"{run_dir} is a shipped SB3 policy, not an SB3 run directory")
+    tensors, cfg, env_cfg, run_info = _read(run_dir)
     out.mkdir(parents=True, exist_ok=True)
     save(cfg, out / "config.yaml")
     save(env_cfg, out / "env_config.yaml")
@@ -176,7 +174,7 @@ def export_sb3_policy(run_dir: str | Path, out: str | Path, info: dict | None = 
         with open(tmp, "wb") as fh:
             np.savez(fh, **tensors)
     path = atomic_write(out / SHIPPED_FILE, write)
-    info = {**(info or {}), "algo": cfg.algo, "step": int(manifest["step"]), "from": str(run_dir),
+    info = {**(info or {}), "algo": cfg.algo, "step": run_info["step"], "from": str(run_dir),
             "sha256": sha256_file(path)}
     atomic_write_json(out / "info.json", info)
     return out
