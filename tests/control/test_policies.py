@@ -122,3 +122,22 @@ def test_adaptive_training_configs_randomise_the_robot(name, recurrent, env_id):
     assert substrates == ["glass", "teflon"]
     base = load_ppo_config("adaptive_duration")
     assert cfg.replace(recurrent=True, gru_prev_action=True, env_id=base.env_id) == base   # the baseline differs only there
+
+
+def test_wide_training_config_is_the_benchmark_training_task():
+    """``ppo-wide-duration``'s config trains on ``favbot/Bench-Train-v0``'s env exactly (the star
+    at any bearing, 20-90 cm, the leaderboard's reward and limits), with the static kind's PPO
+    settings but its length."""
+    from favbot_rl.agents.config import load_ppo_config, resolve_env_config
+    from favbot_rl.envs.config import load_env_config
+    from favbot_rl.envs.registration import task_config_path
+
+    cfg = load_ppo_config("wide_duration")
+    env_cfg = resolve_env_config(cfg)
+    assert cfg.env_id == "favbot/Bench-Train-v0" and cfg.scenario is None
+    assert env_cfg == load_env_config(task_config_path("train"))
+    assert env_cfg.scenario.distance_cm == (20.0, 90.0) and env_cfg.scenario.bearing_deg == (-180.0, 180.0)
+    static = load_ppo_config("static_duration_fast")
+    same = dict(env_id=cfg.env_id, scenario=None, reward_time=None, total_timesteps=cfg.total_timesteps)
+    assert static.replace(**same) == cfg.replace(**same)
+    assert cfg.total_timesteps > static.total_timesteps
