@@ -15,6 +15,9 @@ table drawn from these stated uncertainties:
   swap sides with probability 1/2; 1, 3, 6, 10 and 12 kHz keep their magnitude drawn, sign
   kept, so the low band still alternates.
 
+A moving row that barely turns (1-12 kHz, 35 kHz: |omega| < 2 x the still criterion's 0.01
+rad/s) is drawn at least ``SPEED_FLOOR`` fast (2 x the criterion's 0.2 cm/s), else an 8-trial
+sweep of a robot fitted to it calls it still ("motion in 1-12, 35, 56-62 kHz").
 A draw must itself be a reading of the paper: its ordering statements hold on the drawn table
 (``plausible``: 9 kHz the fastest, 59 kHz the fastest turn, Set 2's turns > 2x Set 1's), else
 it is drawn again; 87 % of raw draws are (1,000 draws, seed 0), most for a turn at 56-60 kHz
@@ -26,13 +29,17 @@ row is raised to it, its sign kept): "5 kHz the straightest" is checked on 8-tri
 robot (``omega_std`` at 5 kHz, 0.021-0.027 rad/s on seeds 0, 5 and 9), i.e. 0.002 rad/cm at
 3 cm/s; the nominal table's flattest rows (6 and 10 kHz, 0.005-0.007 rad/cm) leave little room.
 The members' fit (``SPEC``) also bounds the erratic modes' spread (``erratic_max_factor``,
-3.5x 5 kHz's; the paper asks 1.5x) so that 9 kHz CW and 11 kHz CCW survive an 8-trial mean.
+3.5x 5 kHz's; the paper asks 1.5x) so that 9 kHz CW and 11 kHz CCW survive an 8-trial mean, and
+asks every band to hold on every sweep trial (``trial_bands_weight``: the no-motion rows still,
+the moving ones moving, with the trial's resonance and friction shifts), with wider friction
+margins (``dead_margin`` 0.45, ``live_margin`` 0.3) than the nominal fit's.
 
 A member is kept when every paper feature holds on 3 seeds x 8 trials (``check``) and its
 noise-free maxima on a 0.01 kHz grid stay within 1.25 x the paper's (6.9 cm/s, 0.19 rad/s);
 its loss takes the sampling error of those 8-trial sweeps (``PaperFit.sweep_trials``); the
 script draws until ``--n`` members are kept (at most 3 x n draws) and writes each YAML, its
-target table and ``experiments/results/robot/ensemble.json`` (targets, checks, maxima).
+target table and ``experiments/results/robot/ensemble.json`` (targets, checks with the rows that
+break a band, maxima); a rejected draw's robot goes to ``ensemble_rejected/drawNN.yaml`` beside the report.
 """
 
 from __future__ import annotations
@@ -59,8 +66,9 @@ SPREAD = 0.35
 CAP = 1.25          # a member's noise-free maxima on a 0.01 kHz grid: within 1.25 x the paper's
 CHECK_TRIALS = 8    # a member is checked on sweeps of 8 trials (3 seeds) ...
 SPEC = fit_robot.PaperFit(sweep_trials=CHECK_TRIALS,    # ... so its loss allows for their sampling error
-                          erratic_max_factor=3.5, dead_margin=0.45, still_trials_weight=3.0)
+                          erratic_max_factor=3.5, dead_margin=0.45, live_margin=0.3, trial_bands_weight=1.0)
 CURV_FLOOR = 0.01   # rad/cm: no 1-12 kHz row but 5 kHz straighter than a 1 m radius (module doc)
+SPEED_FLOOR = 2.0 * paper.STILL_V   # cm/s: a moving row that barely turns is drawn at least this fast
 MAX_REDRAWS = 1000
 
 
@@ -102,6 +110,11 @@ def _draw_once(base: calibrate.Sweep, rng: np.random.Generator) -> calibrate.Swe
     for a, b in ((4, 7), (2, 8)):
         if rng.random() < 0.5:
             w[idx[a]], w[idx[b]] = -w[idx[a]], -w[idx[b]]
+    for f in paper.MOVING_KHZ:       # a moving row drawn clear of the still criterion (2x)
+        i = idx[f]
+        sp = np.hypot(v_t[i], v_l[i])
+        if sp < SPEED_FLOOR and abs(w[i]) < 2.0 * paper.STILL_OMEGA:
+            v_t[i], v_l[i] = v_t[i] * SPEED_FLOOR / sp, v_l[i] * SPEED_FLOOR / sp
     v = np.hypot(v_t, v_l)
     for f in range(1, 13):           # no row but 5 kHz straighter than the floor, sign kept
         i = idx[f]
@@ -150,7 +163,11 @@ def main(argv=None) -> dict:
                              "v_l": targets.v_l.tolist(), "omega": targets.omega.tolist()}}
         tried.append(entry)
         print(json.dumps({"draw": draw, "kept": keep, "failed": [r["failed"] for r in chk["per_seed"]],
+                          "band_offenders": [{k: r[k] for k in ("moving_dead", "still_moving")} for r in chk["per_seed"]],
                           "continuous": chk["continuous"], "s": round(time.perf_counter() - t0)}), flush=True)
+        if not keep:                    # kept for diagnosis, beside the report, not with the robots
+            config.save(fitted.replace(name=f"draw{draw:02d}"), Path(args.report).parent / "ensemble_rejected"
+                        / f"draw{draw:02d}.yaml")
         if keep:
             config.save(fitted, out / f"{name}.yaml")
             atomic_write_text(out / f"{name}.targets.csv", to_csv(

@@ -95,8 +95,9 @@ def check(cfg: RobotConfig, seeds=CHECK_SEEDS, trials=CHECK_TRIALS) -> dict:
     """The paper's features on several seeded sweeps, and the continuous maxima."""
     per_seed = []
     for s in seeds:
-        feats = paper.sweep_features(run_sweep(cfg, trials=trials, seed=int(s))["records"])
-        per_seed.append({"seed": int(s), "failed": paper.failed(feats)})
+        records = run_sweep(cfg, trials=trials, seed=int(s))["records"]
+        per_seed.append({"seed": int(s), "failed": paper.failed(paper.sweep_features(records)),
+                         **paper.band_offenders(records)})
     return {"seeds": [int(s) for s in seeds], "trials": trials, "per_seed": per_seed,
             "all_hold": all(not r["failed"] for r in per_seed),
             "continuous": fit_robot.continuous_maxima(cfg.params())}

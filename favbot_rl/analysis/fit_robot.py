@@ -78,10 +78,11 @@ class PaperFit:
     band_weight: float = 0.2        # the unprinted speeds within a factor of 2 of the table's
     noisy_facts_weight: float = 2.0  # the facts on the noisy mean of the sweep trials (what a sweep measures)
     sweep_trials: int = 16          # trials of the sweep the facts are checked on: its sampling error is std / sqrt(this)
-    # the no-motion rows still on every sweep trial (its setup drawn: resonance and friction
-    # shifted), not only on the robot as built (0: off). A shift moves a band edge's mode into
-    # 13 or 63 kHz on some trials, and one moving trial of 8 fails "no motion" in the sweep's mean
-    still_trials_weight: float = 0.0
+    # the no-motion rows still and the moving rows moving on every sweep trial (its setup drawn:
+    # resonance and friction shifted), not only on the robot as built (0: off). A shift moves a
+    # band edge's mode into 13 or 63 kHz on some trials, and one moving trial of 8 fails "no
+    # motion" in the sweep's mean; a slow row (1 kHz) stuck on most trials fails "motion"
+    trial_bands_weight: float = 0.0
 
 
 _TRIAL_S = 200 / 30      # a sweep trial (characterise.SweepSettings)
@@ -187,9 +188,12 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
             return noisy, rate, _fact_hinges(tab, spec), _caps(_speed(tw), tw[:, 2], spec, spec.perturbed_grid_khz)
         noisy, rate, facts_r, caps_r = jax.vmap(robot)(keys)
         pred = jnp.mean(noisy, axis=0)
-        # any motion of a trial at a no-motion row (cm/s over 0.05, rad/s over 0.0025)
-        still_trials = jnp.mean(jnp.sum(jnp.where(still, _hinge(_speed(noisy) / 0.05 - 1.0)
-                                                  + _hinge(jnp.abs(noisy[..., 2]) / 0.0025 - 1.0), 0.0), axis=-1))
+        # any motion of a trial at a no-motion row (cm/s over 0.05, rad/s over 0.0025), and a
+        # moving row of a trial within 2x of the still criterion (paper.STILL_V, STILL_OMEGA)
+        motion = jnp.maximum(_speed(noisy) / paper.STILL_V, jnp.abs(noisy[..., 2]) / paper.STILL_OMEGA)
+        trial_bands = jnp.mean(jnp.sum(jnp.where(still, _hinge(_speed(noisy) / 0.05 - 1.0)
+                                                 + _hinge(jnp.abs(noisy[..., 2]) / 0.0025 - 1.0),
+                                                 _hinge(2.0 - motion)), axis=-1))
         # what a sweep measures: the mean over its trials (build fixed, setup drawn), its speed the mean |v|
         pred_tab = pred[order]
         noisy_speed = jnp.mean(_speed(noisy), axis=0)[order]
@@ -246,8 +250,8 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
                  "caps": ramp * 5.0 * _caps(_speed(tw), tw[:, 2], spec, spec.grid_khz),
                  "caps_perturbed": ramp * 1.0 * jnp.mean(caps_r), "calib_prior": 1e-2 * prior,
                  "q_pull": spec.q_pull * jnp.mean(jnp.log(p.mode_q)), "printed": 10.0 * printed}
-        if spec.still_trials_weight:
-            parts["still_trials"] = spec.still_trials_weight * still_trials
+        if spec.trial_bands_weight:
+            parts["trial_bands"] = spec.trial_bands_weight * trial_bands
         return parts if terms else sum(parts.values())
     return loss
 

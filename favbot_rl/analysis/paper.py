@@ -65,6 +65,14 @@ def sweep_features(records) -> dict[str, bool]:
     return {k: bool(x) for k, x in out.items()}
 
 
+def band_offenders(records) -> dict[str, list[int]]:
+    """The rows that break the two band features of a sweep: ``moving_dead`` (a no-motion row
+    that moves), ``still_moving`` (a moving row that does not)."""
+    rec = {int(r["freq_khz"]): r for r in records}
+    return {"moving_dead": [f for f in DEAD_KHZ if not _still(rec[f])],
+            "still_moving": [f for f in MOVING_KHZ if _still(rec[f])]}
+
+
 def failed(features: Mapping[str, bool]) -> list[str]:
     """The names of the features that do not hold."""
     return [k for k, ok in features.items() if not ok]

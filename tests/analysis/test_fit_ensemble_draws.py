@@ -48,6 +48,9 @@ def test_draws_are_plausible_floored_and_keep_the_printed_numbers(fe):
             if f != paper.STRAIGHTEST_KHZ:
                 assert abs(t.omega[i]) >= fe.CURV_FLOOR * t.v[i] - 1e-12, f
         assert t.omega[_row(t, 9)] < 0 < t.omega[_row(t, 11)]     # stated signs kept
+        for f in paper.MOVING_KHZ:      # no moving row within 2x of the still criterion
+            i = _row(t, f)
+            assert t.v[i] >= fe.SPEED_FLOOR - 1e-9 or abs(t.omega[i]) >= 2 * paper.STILL_OMEGA, f
         for f in paper.DEAD_KHZ:
             assert t.v[_row(t, f)] == 0.0
     a = fe.draw_targets(base, np.random.default_rng(7))
@@ -64,3 +67,13 @@ def test_plausible_names_what_a_table_breaks(fe):
     v[_row(base, 10)] = 7.2                          # 10 kHz faster than 9 kHz
     bad = calibrate.Sweep(base.freq_khz, v, base.v_t, base.v_l, w)
     assert fe.plausible(bad) == ["9 kHz the fastest", "59 kHz the fastest turn"]
+
+
+def test_band_offenders_name_the_rows_that_break_a_band():
+    from favbot_rl.analysis import paper
+
+    rec = [{"freq_khz": f, "v": 1.0 if f in paper.MOVING_KHZ else 0.0, "omega": 0.0} for f in range(1, 101)]
+    assert paper.band_offenders(rec) == {"moving_dead": [], "still_moving": []}
+    rec[0]["v"] = 0.1                                # 1 kHz still
+    rec[12]["omega"] = 0.02                          # 13 kHz turns
+    assert paper.band_offenders(rec) == {"moving_dead": [13], "still_moving": [1]}

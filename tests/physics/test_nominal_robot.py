@@ -69,12 +69,12 @@ def test_erratic_max_factor_bounds_the_erratic_modes_spread():
 
 
 @pytest.mark.slow
-def test_still_trials_weight_adds_one_term():
-    """``PaperFit.still_trials_weight``: off by default (no such term, the nominal fit's loss
-    unchanged); on, one more term, the no-motion rows' motion on the sweep trials, and every
-    other term as it was."""
-    t0, t1 = _terms(), _terms(still_trials_weight=3.0)
-    assert "still_trials" not in t0
-    assert set(t1) == set(t0) | {"still_trials"}
+def test_trial_bands_weight_adds_one_term():
+    """``PaperFit.trial_bands_weight``: off by default (no such term, the nominal fit's loss
+    unchanged); on, one more term, the bands' motion on the sweep trials, and every other term
+    as it was."""
+    t0, t1 = _terms(), _terms(trial_bands_weight=3.0)
+    assert "trial_bands" not in t0
+    assert set(t1) == set(t0) | {"trial_bands"}
     _only_changed(t0, t1, ())
-    assert t1["still_trials"] >= 0.0
+    assert t1["trial_bands"] >= 0.0
