@@ -83,6 +83,9 @@ class PaperFit:
     # band edge's mode into 13 or 63 kHz on some trials, and one moving trial of 8 fails "no
     # motion" in the sweep's mean; a slow row (1 kHz) stuck on most trials fails "motion"
     trial_bands_weight: float = 0.0
+    # Set 2's turns over 2x Set 1's by this many sampling errors of a ``sweep_trials`` sweep's mean
+    # turn at 9 and 11 kHz (0: off; the erratic modes' spread inflates an 8-trial |mean| there)
+    set2_sigmas: float = 0.0
 
 
 _TRIAL_S = 200 / 30      # a sweep trial (characterise.SweepSettings)
@@ -216,6 +219,10 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
         straight = _hinge((spec.straight_factor * curv5 - jnp.min(jnp.where(low != s5, curv, jnp.inf))) / 0.01)
         # Set 1's turns (9 kHz CW, 11 kHz CCW) hold their sign in the sweep's mean: 3 sampling errors
         turns = _hinge((3.0 * err[8] + pred_tab[8, 2]) / 0.01) + _hinge((3.0 * err[10] - pred_tab[10, 2]) / 0.01)
+        set1_turn = jnp.maximum(jnp.abs(pred_tab[8, 2]) + spec.set2_sigmas * err[8],
+                                jnp.abs(pred_tab[10, 2]) + spec.set2_sigmas * err[10])
+        set2_noisy = _hinge((2.0 * set1_turn - jnp.minimum(jnp.abs(pred_tab[56, 2]), jnp.abs(pred_tab[58, 2]))
+                             + spec.set2_sigmas * jnp.maximum(err[56], err[58])) / 0.01)
         # the unprinted speeds as a band: within a factor of 2 of the plausible value
         band = jnp.sum(band_rows * (_hinge((0.5 * target_speed - noisy_speed) / (0.05 + 0.1 * target_speed))
                                     + _hinge((noisy_speed - 2.0 * target_speed) / (0.05 + 0.2 * target_speed))))
@@ -252,6 +259,8 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
                  "q_pull": spec.q_pull * jnp.mean(jnp.log(p.mode_q)), "printed": 10.0 * printed}
         if spec.trial_bands_weight:
             parts["trial_bands"] = spec.trial_bands_weight * trial_bands
+        if spec.set2_sigmas:
+            parts["set2_noisy"] = ramp * spec.noisy_facts_weight * set2_noisy
         return parts if terms else sum(parts.values())
     return loss
 

@@ -78,3 +78,13 @@ def test_trial_bands_weight_adds_one_term():
     assert set(t1) == set(t0) | {"trial_bands"}
     _only_changed(t0, t1, ())
     assert t1["trial_bands"] >= 0.0
+
+
+@pytest.mark.slow
+def test_set2_sigmas_adds_one_term():
+    """``PaperFit.set2_sigmas``: off by default; on, one more term (Set 2's turns over 2x Set 1's
+    by that many sampling errors), every other term as it was, and a larger margin costs more."""
+    t0, t1, t3 = _terms(), _terms(set2_sigmas=1.0), _terms(set2_sigmas=3.0)
+    assert "set2_noisy" not in t0 and set(t1) == set(t0) | {"set2_noisy"}
+    _only_changed(t0, t1, ())
+    assert t3["set2_noisy"] >= t1["set2_noisy"] >= 0.0
