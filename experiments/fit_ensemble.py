@@ -34,8 +34,10 @@ asks every band to hold on every sweep trial (``trial_bands_weight``: the no-mot
 the moving ones moving, with the trial's resonance and friction shifts), with wider friction
 margins (``dead_margin`` 0.45, ``live_margin`` 0.3) than the nominal fit's; Set 2's turns over 2x
 Set 1's by 2 sampling errors of an 8-trial mean (``set2_sigmas``), and 5 kHz 2.5x straighter than
-any other 1-12 kHz row (``straight_factor``; nominal 2x): the two facts the draws under the band
-terms failed (2 draws, 1-2 of 3 seeds each).
+any other 1-12 kHz row (``straight_factor``; nominal 2x) with that row's turn taken 2 sampling
+errors nearer zero (``straight_sigmas``: an erratic 10 kHz row's 8-trial mean can come out
+straighter than 5 kHz's): the two facts the draws under the band terms failed (3 draws, 1-2
+of 3 seeds each).
 
 A member is kept when every paper feature holds on 3 seeds x 8 trials (``check``) and its
 noise-free maxima on a 0.01 kHz grid stay within 1.25 x the paper's (6.9 cm/s, 0.19 rad/s);
@@ -70,7 +72,7 @@ CAP = 1.25          # a member's noise-free maxima on a 0.01 kHz grid: within 1.
 CHECK_TRIALS = 8    # a member is checked on sweeps of 8 trials (3 seeds) ...
 SPEC = fit_robot.PaperFit(sweep_trials=CHECK_TRIALS,    # ... so its loss allows for their sampling error
                           erratic_max_factor=3.5, dead_margin=0.45, live_margin=0.3, trial_bands_weight=1.0,
-                          set2_sigmas=2.0, straight_factor=2.5)
+                          set2_sigmas=2.0, straight_factor=2.5, straight_sigmas=2.0)
 CURV_FLOOR = 0.01   # rad/cm: no 1-12 kHz row but 5 kHz straighter than a 1 m radius (module doc)
 SPEED_FLOOR = 2.0 * paper.STILL_V   # cm/s: a moving row that barely turns is drawn at least this fast
 MAX_REDRAWS = 1000

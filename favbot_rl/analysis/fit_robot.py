@@ -86,6 +86,9 @@ class PaperFit:
     # Set 2's turns over 2x Set 1's by this many sampling errors of a ``sweep_trials`` sweep's mean
     # turn at 9 and 11 kHz (0: off; the erratic modes' spread inflates an 8-trial |mean| there)
     set2_sigmas: float = 0.0
+    # every other 1-12 kHz row less straight than 5 kHz by this many sampling errors of its own
+    # sweep mean turn (0: off; an erratic 10 kHz row's 8-trial mean can come out near zero)
+    straight_sigmas: float = 0.0
 
 
 _TRIAL_S = 200 / 30      # a sweep trial (characterise.SweepSettings)
@@ -212,9 +215,9 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
         # 5 kHz the straightest as a sweep of ``sweep_trials`` trials sees it: its mean omega
         # carries the sampling error of the trials (std / sqrt(trials)), every other 1-12 kHz row its mean
         low = jnp.arange(12)
-        curv = jnp.abs(pred_tab[low, 2]) / (noisy_speed[low] + 0.05)
         s5 = paper.STRAIGHTEST_KHZ - 1
         err = omega_std / jnp.sqrt(jnp.float32(spec.sweep_trials))
+        curv = jax.nn.relu(jnp.abs(pred_tab[low, 2]) - spec.straight_sigmas * err[low]) / (noisy_speed[low] + 0.05)
         curv5 = jnp.sqrt(pred_tab[s5, 2] ** 2 + err[s5] ** 2) / (noisy_speed[s5] + 0.05)
         straight = _hinge((spec.straight_factor * curv5 - jnp.min(jnp.where(low != s5, curv, jnp.inf))) / 0.01)
         # Set 1's turns (9 kHz CW, 11 kHz CCW) hold their sign in the sweep's mean: 3 sampling errors

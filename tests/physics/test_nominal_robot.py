@@ -88,3 +88,12 @@ def test_set2_sigmas_adds_one_term():
     assert "set2_noisy" not in t0 and set(t1) == set(t0) | {"set2_noisy"}
     _only_changed(t0, t1, ())
     assert t3["set2_noisy"] >= t1["set2_noisy"] >= 0.0
+
+
+@pytest.mark.slow
+def test_straight_sigmas_only_tightens_the_straightness_term():
+    """``PaperFit.straight_sigmas``: the other 1-12 kHz rows' turns taken that many sampling errors
+    nearer zero can only raise the 5 kHz straightness term; every other term as it was."""
+    t0, t2 = _terms(), _terms(straight_sigmas=2.0)
+    _only_changed(t0, t2, ("straight_noisy",))
+    assert t2["straight_noisy"] >= t0["straight_noisy"]
