@@ -35,9 +35,9 @@ the moving ones moving, with the trial's resonance and friction shifts), with wi
 margins (``dead_margin`` 0.45, ``live_margin`` 0.3) than the nominal fit's; Set 2's turns over 2x
 Set 1's by 2 sampling errors of an 8-trial mean (``set2_sigmas``), and 5 kHz 2.5x straighter than
 any other 1-12 kHz row (``straight_factor``; nominal 2x) with that row's turn taken 2 sampling
-errors nearer zero (``straight_sigmas``: an erratic 10 kHz row's 8-trial mean can come out
-straighter than 5 kHz's): the two facts the draws under the band terms failed (3 draws, 1-2
-of 3 seeds each).
+errors nearer zero and 5 kHz's 3 errors from it (``straight_sigmas``: on the seed that failed,
+the 8-trial mean at 5 kHz came out 2 errors off zero, 0.018 rad/s, and 8 kHz's at 0.014): the
+two facts the draws under the band terms failed (3 draws, 1-2 of 3 seeds each).
 
 A member is kept when every paper feature holds on 3 seeds x 8 trials (``check``) and its
 noise-free maxima on a 0.01 kHz grid stay within 1.25 x the paper's (6.9 cm/s, 0.19 rad/s);

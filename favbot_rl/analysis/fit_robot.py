@@ -87,7 +87,9 @@ class PaperFit:
     # turn at 9 and 11 kHz (0: off; the erratic modes' spread inflates an 8-trial |mean| there)
     set2_sigmas: float = 0.0
     # every other 1-12 kHz row less straight than 5 kHz by this many sampling errors of its own
-    # sweep mean turn (0: off; an erratic 10 kHz row's 8-trial mean can come out near zero)
+    # sweep mean turn, and 5 kHz's own mean this many errors further from zero than the one
+    # error the term always allows (0: off; an 8-trial mean at 5 kHz 2 errors off zero, or a
+    # flat 8 kHz row's near zero, and 5 kHz is no longer the straightest on that seed)
     straight_sigmas: float = 0.0
 
 
@@ -218,7 +220,7 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
         s5 = paper.STRAIGHTEST_KHZ - 1
         err = omega_std / jnp.sqrt(jnp.float32(spec.sweep_trials))
         curv = jax.nn.relu(jnp.abs(pred_tab[low, 2]) - spec.straight_sigmas * err[low]) / (noisy_speed[low] + 0.05)
-        curv5 = jnp.sqrt(pred_tab[s5, 2] ** 2 + err[s5] ** 2) / (noisy_speed[s5] + 0.05)
+        curv5 = jnp.sqrt(pred_tab[s5, 2] ** 2 + ((1.0 + spec.straight_sigmas) * err[s5]) ** 2) / (noisy_speed[s5] + 0.05)
         straight = _hinge((spec.straight_factor * curv5 - jnp.min(jnp.where(low != s5, curv, jnp.inf))) / 0.01)
         # Set 1's turns (9 kHz CW, 11 kHz CCW) hold their sign in the sweep's mean: 3 sampling errors
         turns = _hinge((3.0 * err[8] + pred_tab[8, 2]) / 0.01) + _hinge((3.0 * err[10] - pred_tab[10, 2]) / 0.01)
