@@ -144,6 +144,8 @@ def main(argv=None) -> dict:
     ap.add_argument("--out", default=str(CONFIG_ROOT / "robot" / "ensemble"))
     ap.add_argument("--report", default=str(Path(__file__).resolve().parent / "results" / "robot" / "ensemble.json"))
     args = ap.parse_args(argv)
+    if args.n < 1:
+        ap.error(f"--n must be at least 1 (the members to keep), got {args.n}")
     rng = np.random.default_rng(args.seed)
     base = calibrate.read_sweep_csv(TARGETS)
     nominal = prepare_start(load_robot("favbot"), q_clip=(2.25, 29.0))
@@ -179,9 +181,9 @@ def main(argv=None) -> dict:
             atomic_write_text(out / f"{name}.targets.csv", to_csv(
                 targets, f"ensemble {name}: targets drawn by experiments/fit_ensemble.py (seed {args.seed}, draw {draw})"))
             kept.append(name)
-    report = {"seed": args.seed, "n": args.n, "starts": args.starts, "steps": args.steps, "kept": kept, "draws": tried,
-              "seconds": time.perf_counter() - t0}
-    atomic_write_json(args.report, report)
+        report = {"seed": args.seed, "n": args.n, "starts": args.starts, "steps": args.steps, "kept": kept,
+                  "draws": tried, "seconds": time.perf_counter() - t0}
+        atomic_write_json(args.report, report)      # after every draw: a stopped run leaves its report
     print(f"kept {len(kept)} of {len(tried)} draws -> {out}")
     return report
 
