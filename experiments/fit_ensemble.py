@@ -173,14 +173,14 @@ def main(argv=None) -> dict:
         print(json.dumps({"draw": draw, "kept": keep, "failed": [r["failed"] for r in chk["per_seed"]],
                           "band_offenders": [{k: r[k] for k in ("moving_dead", "still_moving")} for r in chk["per_seed"]],
                           "continuous": chk["continuous"], "s": round(time.perf_counter() - t0)}), flush=True)
-        if not keep:                    # kept for diagnosis, beside the report, not with the robots
-            config.save(fitted.replace(name=f"draw{draw:02d}"), Path(args.report).parent / "ensemble_rejected"
-                        / f"draw{draw:02d}.yaml")
         if keep:
             config.save(fitted, out / f"{name}.yaml")
             atomic_write_text(out / f"{name}.targets.csv", to_csv(
                 targets, f"ensemble {name}: targets drawn by experiments/fit_ensemble.py (seed {args.seed}, draw {draw})"))
             kept.append(name)
+        else:                           # kept for diagnosis, beside the report, not with the robots
+            config.save(fitted.replace(name=f"draw{draw:02d}"), Path(args.report).parent / "ensemble_rejected"
+                        / f"draw{draw:02d}.yaml")
         report = {"seed": args.seed, "n": args.n, "starts": args.starts, "steps": args.steps, "kept": kept,
                   "draws": tried, "seconds": time.perf_counter() - t0}
         atomic_write_json(args.report, report)      # after every draw: a stopped run leaves its report
