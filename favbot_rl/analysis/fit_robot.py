@@ -196,15 +196,16 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
             return noisy, rate, _fact_hinges(tab, spec), _caps(_speed(tw), tw[:, 2], spec, spec.perturbed_grid_khz)
         noisy, rate, facts_r, caps_r = jax.vmap(robot)(keys)
         pred = jnp.mean(noisy, axis=0)
+        trial_speed = _speed(noisy)
         # any motion of a trial at a no-motion row (cm/s over 0.05, rad/s over 0.0025), and a
         # moving row of a trial within 2x of the still criterion (paper.STILL_V, STILL_OMEGA)
-        motion = jnp.maximum(_speed(noisy) / paper.STILL_V, jnp.abs(noisy[..., 2]) / paper.STILL_OMEGA)
-        trial_bands = jnp.mean(jnp.sum(jnp.where(still, _hinge(_speed(noisy) / 0.05 - 1.0)
+        motion = jnp.maximum(trial_speed / paper.STILL_V, jnp.abs(noisy[..., 2]) / paper.STILL_OMEGA)
+        trial_bands = jnp.mean(jnp.sum(jnp.where(still, _hinge(trial_speed / 0.05 - 1.0)
                                                  + _hinge(jnp.abs(noisy[..., 2]) / 0.0025 - 1.0),
                                                  _hinge(2.0 - motion)), axis=-1))
         # what a sweep measures: the mean over its trials (build fixed, setup drawn), its speed the mean |v|
         pred_tab = pred[order]
-        noisy_speed = jnp.mean(_speed(noisy), axis=0)[order]
+        noisy_speed = jnp.mean(trial_speed, axis=0)[order]
         # the trial-to-trial spread of a sweep's omega: the setup's, plus the kicks' over a
         # trial (a mean of 1 s increments over T s: variance ~ rate (T - 4/3) / (T - 1)^2)
         omega_std = jnp.sqrt(jnp.var(noisy[..., 2], axis=0) + jnp.mean(rate, axis=0) * _TRIAL_EFF)[order]
