@@ -1,6 +1,8 @@
 """Fit the ensemble of plausible robots (configs/robot/ensemble/*.yaml).
 
-    JAX_PLATFORMS=cpu python experiments/fit_ensemble.py [--n 8] [--seed 0] [--starts 4] [--steps 1500]
+    JAX_PLATFORMS=cpu python experiments/fit_ensemble.py [--n 8] [--seed 0] [--first-member 0] [--starts 4] [--steps 1500]
+
+Runs on other seeds add members: ``--seed 1 --first-member 1 --n 4`` names its first kept robot member01.
 
 The paper prints two magnitudes (6.9 cm/s at 9 kHz, 0.19 rad/s at 59 kHz); every other
 number of the target table (``favbot_rl/data/paper_sweep_targets.csv``) is a plausible
@@ -139,6 +141,8 @@ def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", type=int, default=8)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--first-member", type=int, default=0,
+                    help="number of the first kept member's name (memberNN), so that runs on other seeds add members")
     ap.add_argument("--starts", type=int, default=4)
     ap.add_argument("--steps", type=int, default=1500)
     ap.add_argument("--out", default=str(CONFIG_ROOT / "robot" / "ensemble"))
@@ -146,6 +150,8 @@ def main(argv=None) -> dict:
     args = ap.parse_args(argv)
     if args.n < 1:
         ap.error(f"--n must be at least 1 (the members to keep), got {args.n}")
+    if args.first_member < 0:
+        ap.error(f"--first-member must be at least 0, got {args.first_member}")
     rng = np.random.default_rng(args.seed)
     base = calibrate.read_sweep_csv(TARGETS)
     nominal = prepare_start(load_robot("favbot"), q_clip=(2.25, 29.0))
@@ -155,10 +161,10 @@ def main(argv=None) -> dict:
     for draw in range(3 * args.n):
         if len(kept) == args.n:
             break
-        name = f"member{len(kept):02d}"
+        name = f"member{args.first_member + len(kept):02d}"
         targets = draw_targets(base, rng)
         fitted, rep = fit(nominal.replace(name=name), targets, starts=args.starts, steps=args.steps,
-                          seed=args.seed + draw, spec=SPEC)
+                          seed=1000 * args.seed + draw, spec=SPEC)
         fitted = relabel(fitted)        # named as the nominal robot's modes are (response unchanged)
         chk = check(fitted, seeds=(0, 1, 2), trials=CHECK_TRIALS)
         c = chk["continuous"]

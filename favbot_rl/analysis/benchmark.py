@@ -30,6 +30,7 @@ import re
 from pathlib import Path
 from typing import Literal
 
+from favbot_rl.analysis import sensitivity
 from favbot_rl.config import CONFIG_ROOT, load, to_dict
 
 KINDS = ("random", "paper_table", "tuned_table", "sweep_table", "oracle", "learned")
@@ -303,7 +304,8 @@ def run_benchmark(cfg: BenchmarkConfig, out: str | Path, jobs: int = 1, progress
                   command: str | None = None) -> dict:
     """Evaluate everything; write ``leaderboard.json`` (rows only: the same seed gives the
     same file), ``leaderboard.md``, ``leaderboard.png``, ``details.json`` (per policy and test
-    set) and ``meta.json`` (configs, timings). Returns ``{"rows", "results", "meta"}``."""
+    set), ``meta.json`` (configs, timings) and, with the ensemble among the test sets,
+    ``sensitivity.md`` / ``.json`` (``analysis.sensitivity``). Returns ``{"rows", "results", "meta"}``."""
     import time
 
     from favbot_rl.io import atomic_write_json, atomic_write_text
@@ -344,4 +346,6 @@ def run_benchmark(cfg: BenchmarkConfig, out: str | Path, jobs: int = 1, progress
     atomic_write_text(out / "leaderboard.md", markdown(rows, extra, meta, reference))
     from favbot_rl.analysis.plots.benchmark import plot
     plot(rows, out / "leaderboard.png", reference)
+    if sensitivity.applies(rows):
+        sensitivity.write(out, rows)
     return {"rows": rows, "results": results, "meta": meta}
