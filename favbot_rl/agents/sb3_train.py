@@ -19,7 +19,7 @@ arrays) and, last, ``sb3/manifest.json`` naming them with their sha256 (the comm
 resume rebuilds the model from ``config.yaml`` and loads tensors and arrays only
 (``safetensors``, ``np.load(allow_pickle=False)``), after the manifest verifies; a folder
 with SB3's own ``model.zip`` / ``replay_buffer.pkl`` and no such manifest is refused
-(``UnsafeRunError``). Nothing a user hands in is unpickled.
+(``UnsafeRunError``). Nothing a user hands in is unpickled. The format: ``agents.sb3_checkpoint``.
 
 Same seed -> same run (SB3's ``set_random_seed`` seeds python, numpy, torch and the env's
 JAX key; torch runs with ``torch_threads`` threads). A resumed run loads the model with its
@@ -31,15 +31,15 @@ reproducible but not bit-identical to an uninterrupted one.
 from __future__ import annotations
 
 import dataclasses
-import os
 from pathlib import Path
 from typing import Literal
 
 from favbot_rl.agents.config import env_config_for
+from favbot_rl.agents.sb3_checkpoint import (  # noqa: F401 (the run format, re-exported for callers)
+    MODEL_DIR, MODEL_FILE, PICKLED_FILES, UnsafeRunError, restore, save_model, verify_run)
 from favbot_rl.config import ConfigError, load, save
 from favbot_rl.envs.config import EnvConfig, ScenarioConfig
 from favbot_rl.envs.registration import BENCHMARK_TASKS, ENV_CONFIGS
-from favbot_rl.io import atomic_write, atomic_write_json, sha256_file
 
 SB3_ALGOS = ("ppo-sb3", "dqn-sb3")
 #: env ids each algorithm trains on (DQN needs a single Discrete action: the flat variant;
@@ -48,17 +48,6 @@ VALID_ENVS = {"ppo-sb3": ("favbot/FAVbot-v0", "favbot/FAVbotDuration-v0", *BENCH
               "dqn-sb3": ("favbot/FAVbotDurationFlat-v0",)}
 #: default train config name per algorithm (configs/train/<name>.yaml)
 DEFAULT_SB3_CONFIGS = {"ppo-sb3": "ppo_sb3", "dqn-sb3": "dqn_sb3"}
-MODEL_DIR = "sb3"                     #: the run's model files (see "No pickle")
-MANIFEST = "manifest.json"            #: in MODEL_DIR: file names + sha256, written last
-MODEL_FILE = f"{MODEL_DIR}/{MANIFEST}"  #: what marks a directory as an SB3 run of this package
-#: SB3's own pickled files: never loaded; their presence without a manifest is refused
-PICKLED_FILES = ("model.zip", "replay_buffer.pkl")
-
-
-class UnsafeRunError(ValueError):
-    """An SB3 run directory this package cannot prove it wrote (no pickle is ever loaded)."""
-
-
 @dataclasses.dataclass(frozen=True)
 class SB3Config:
     """SB3 PPO or DQN on ``FavbotSB3VecEnv`` with ``SmallImageCNN``."""
@@ -212,143 +201,13 @@ def algo_class(algo: str):
     return PPO if algo == "ppo-sb3" else DQN
 
 
-def _optim_split(sd: dict) -> tuple[dict, dict]:
-    """A torch optimiser ``state_dict`` -> (tensors by flat name, JSON-safe rest)."""
-    tensors, scalars = {}, {}
-    for pid, st in sd["state"].items():
-        for k, v in st.items():
-            if hasattr(v, "detach"):
-                tensors[f"{pid}.{k}"] = v.detach().clone().contiguous()
-            else:
-                scalars[f"{pid}.{k}"] = v
-    groups = [{k: (list(v) if isinstance(v, tuple) else v) for k, v in g.items()} for g in sd["param_groups"]]
-    return tensors, {"param_groups": groups, "scalars": scalars}
-
-
-def _optim_join(tensors: dict, rest: dict) -> dict:
-    state: dict = {}
-    for name, v in list(tensors.items()) + list(rest["scalars"].items()):
-        pid, k = name.split(".", 1)
-        state.setdefault(int(pid), {})[k] = v
-    groups = [{k: (tuple(v) if k == "betas" else v) for k, v in g.items()} for g in rest["param_groups"]]
-    return {"state": state, "param_groups": groups}
-
-
-_REPLAY_FIELDS = ("observations", "next_observations", "actions", "rewards", "dones", "timeouts")
-
-
-def save_model(model, out: Path, cfg: SB3Config) -> Path:
-    """Write the model as tensors + JSON into ``out/sb3/`` (no pickle), manifest last; returns
-    the manifest. Every file is written atomically; the files of older saves are removed after
-    the new manifest is in place, so a kill at any point leaves one complete, verifiable save."""
-    import numpy as np
-    from safetensors.torch import save_file
-
-
-    d = Path(out) / MODEL_DIR
-    d.mkdir(parents=True, exist_ok=True)
-    step = int(model.num_timesteps)
-    files: dict[str, Path] = {}
-    # cloned: SB3 shares one features extractor between names, safetensors wants distinct tensors
-    params = {k: v.detach().clone().contiguous() for k, v in model.policy.state_dict().items()}
-    files["model"] = atomic_write(d / f"model_{step:010d}.safetensors", lambda t: save_file(params, t))
-    otensors, orest = _optim_split(model.policy.optimizer.state_dict())
-    files["optim"] = atomic_write(d / f"optim_{step:010d}.safetensors", lambda t: save_file(otensors, t))
-    state = {"num_timesteps": step, "n_updates": int(getattr(model, "_n_updates", 0)),
-             "episode_num": int(getattr(model, "_episode_num", 0)), "optim": orest}
-    if cfg.algo == "dqn-sb3":
-        state.update(n_calls=int(model._n_calls), exploration_rate=float(model.exploration_rate))
-    files["state"] = atomic_write_json(d / f"state_{step:010d}.json", state)
-    if cfg.algo == "dqn-sb3" and cfg.save_replay_buffer:
-        rb = model.replay_buffer
-        arrays = {k: getattr(rb, k) for k in _REPLAY_FIELDS if hasattr(rb, k)}
-        arrays["pos_full"] = np.array([rb.pos, int(rb.full)], np.int64)
-
-        def write_npz(tmp: str) -> None:
-            with open(tmp, "wb") as fh:
-                np.savez(fh, **arrays)
-        files["replay"] = atomic_write(d / f"replay_{step:010d}.npz", write_npz)
-    manifest = {"format": "favbot_rl.sb3/1", "algo": cfg.algo, "step": step,
-                "files": {role: {"name": p.name, "sha256": sha256_file(p)} for role, p in files.items()}}
-    path = atomic_write_json(d / MANIFEST, manifest)
-    keep = {p.name for p in files.values()} | {MANIFEST}
-    for old in d.iterdir():
-        if old.name not in keep and not old.name.startswith("."):
-            old.unlink(missing_ok=True)
-    return path
-
-
-def verify_run(run_dir: str | Path) -> dict:
-    """The manifest of an SB3 run of this package, every file checked against its sha256;
-    ``UnsafeRunError`` (one line naming the file and the problem) otherwise."""
-    import json
-
-    run_dir = Path(run_dir)
-    d = run_dir / MODEL_DIR
-    mpath = d / MANIFEST
-    if not mpath.exists():
-        pickled = [n for n in PICKLED_FILES if (run_dir / n).exists()]
-        if pickled:
-            raise UnsafeRunError(f"--resume {run_dir}: refusing {', '.join(pickled)} (SB3 pickle files run code "
-                                 f"when loaded); this package resumes only from the {MODEL_DIR}/{MANIFEST} "
-                                 f"it writes with every save")
-        raise UnsafeRunError(f"--resume {run_dir}: no SB3 run there (needs config.yaml and {MODEL_FILE})")
-    try:
-        manifest = json.loads(mpath.read_text())
-        files = manifest["files"]
-        entries = {role: (files[role]["name"], files[role]["sha256"]) for role in files}
-        step, algo = int(manifest["step"]), manifest["algo"]
-    except (ValueError, KeyError, TypeError, AttributeError) as exc:
-        raise UnsafeRunError(f"{mpath}: not a valid manifest ({type(exc).__name__}: {exc})") from None
-    for role in ("model", "optim", "state"):
-        if role not in entries:
-            raise UnsafeRunError(f"{mpath}: no {role!r} file listed")
-    out = {"step": step, "algo": algo, "files": {}}
-    for role, (name, digest) in entries.items():
-        p = d / str(name)
-        if Path(str(name)).name != name or not p.is_file():
-            raise UnsafeRunError(f"{mpath}: {role} file {name!r} is missing or not a plain name in {d}")
-        if sha256_file(p) != digest:
-            raise UnsafeRunError(f"{p}: sha256 differs from {mpath} (modified or corrupt); refusing to load it")
-        out["files"][role] = p
-    return out
-
-
 def load_model(cfg: SB3Config, run_dir: str | Path, venv, tensorboard_log: str | None = None):
     """A model for ``cfg`` on ``venv`` with the verified saved tensors of ``run_dir`` (no pickle)."""
-    import json
-
-    import numpy as np
-    from safetensors.torch import load_file
-
     found = verify_run(run_dir)
     if found["algo"] != cfg.algo:
         raise UnsafeRunError(f"{run_dir}: saved by {found['algo']}, the config says {cfg.algo}")
-    files = found["files"]
     model = make_model(cfg, venv, tensorboard_log=tensorboard_log)
-    try:
-        model.policy.load_state_dict(load_file(str(files["model"])))
-        state = json.loads(files["state"].read_text())
-        model.policy.optimizer.load_state_dict(_optim_join(load_file(str(files["optim"])), state["optim"]))
-    except (RuntimeError, KeyError, ValueError) as exc:
-        raise UnsafeRunError(f"{files['model']}: does not match this run's model "
-                             f"({str(exc).splitlines()[0][:200]})") from None
-    model.num_timesteps = int(state["num_timesteps"])
-    model._n_updates = int(state.get("n_updates", 0))
-    model._episode_num = int(state.get("episode_num", 0))
-    if cfg.algo == "dqn-sb3":
-        model._n_calls = int(state.get("n_calls", 0))
-        model.exploration_rate = float(state.get("exploration_rate", model.exploration_rate))
-        if "replay" in files:
-            rb = model.replay_buffer
-            with np.load(files["replay"], allow_pickle=False) as data:
-                for k in _REPLAY_FIELDS:
-                    if k in data.files and hasattr(rb, k):
-                        if data[k].shape != getattr(rb, k).shape:
-                            raise UnsafeRunError(f"{files['replay']}: {k} has shape {data[k].shape}, "
-                                                 f"this run's buffer {getattr(rb, k).shape}")
-                        setattr(rb, k, data[k].astype(getattr(rb, k).dtype))
-                rb.pos, rb.full = int(data["pos_full"][0]), bool(data["pos_full"][1])
+    restore(model, found, cfg.algo)
     return model
 
 
