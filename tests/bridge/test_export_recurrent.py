@@ -13,6 +13,7 @@ import pytest
 
 from favbot_rl.agents.networks import RecurrentActorCritic
 from favbot_rl.bridge import export_policy as X
+from favbot_rl.bridge import export_recurrent as R
 from favbot_rl.control.learned import LoadedPolicy
 from favbot_rl.envs.config import EnvConfig
 
@@ -110,9 +111,9 @@ def test_recurrent_c_matches_jax_over_a_sequence(tmp_path, policy):
     kj, logits = out["f32"]                                    # float32 C == the JAX network
     assert np.abs(logits - ref).max() < 1e-4
     np.testing.assert_array_equal(kj, greedy(ref))
-    np.testing.assert_allclose(X.recurrent_logits(ex, frames, resets), ref, atol=1e-4)
+    np.testing.assert_allclose(R.recurrent_logits(ex, frames, resets), ref, atol=1e-4)
     kj_q, logits_q = out["q8"]                                 # int8 torso C == its numpy mirror
-    mirror = X.recurrent_logits(ex, frames, resets, q8=True)
+    mirror = R.recurrent_logits(ex, frames, resets, q8=True)
     assert np.abs(logits_q - mirror).max() <= 1e-4 * max(1.0, np.abs(mirror).max())
     np.testing.assert_array_equal(kj_q, greedy(mirror))
     assert (greedy(mirror) == greedy(ref)).mean() > 0.8        # int8 near the float network
@@ -130,4 +131,4 @@ def test_recurrent_footprint_counts_the_gru(policy):
         assert fp[path]["ram_bytes"] >= 4 * 12
         assert fp[path]["flash_fraction"] < 1 and fp[path]["ram_fraction"] < 1
     with pytest.raises(ValueError, match="not recurrent"):
-        X.recurrent_logits(ex._replace(gru=None), np.zeros((1, 30, 40), np.uint8), [True])
+        R.recurrent_logits(ex._replace(gru=None), np.zeros((1, 30, 40), np.uint8), [True])
