@@ -9,7 +9,7 @@ only (as a learned policy's does)::
     >>> from favbot_rl.envs.config import EnvConfig
     >>> from favbot_rl.envs.core import FavbotEnv
     >>> env = FavbotEnv(EnvConfig(action_mode="duration"))
-    >>> state = jax.vmap(env.reset)(jax.random.split(jax.random.PRNGKey(0), 3))
+    >>> state = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.PRNGKey(0), 3))
     >>> ctrl = random_controller()
     >>> ctrl.act(env, state, ctrl.params, jax.random.PRNGKey(1)).shape
     (3, 2)

@@ -54,7 +54,7 @@ def test_test_sets_use_their_tasks_config():
 
 def test_random_controller_actions_are_uniform_and_in_range():
     env = FavbotEnv(EnvConfig(action_mode="duration"))
-    state = jax.vmap(env.reset)(jax.random.split(jax.random.PRNGKey(0), 4000))
+    state = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.PRNGKey(0), 4000))
     ctrl = make_controller("random")
     a = np.asarray(ctrl.act(env, state, ctrl.params, jax.random.PRNGKey(1)))
     assert a.shape == (4000, 2) and a.dtype == np.int32

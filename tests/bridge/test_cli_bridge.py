@@ -135,6 +135,7 @@ def test_export_needs_exactly_one_of_cnn_or_policy(tmp_path, capsys):
     assert "one of the arguments --cnn --policy is required" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_bridge_commands_as_a_subprocess(tmp_path):
     """The real entry point: the three commands are registered; a bad value is one line, rc 2."""
     res = subprocess.run([sys.executable, "-m", "favbot_rl.cli", "--help"], capture_output=True,

@@ -72,11 +72,12 @@ def jax_logits(net, params, frames, resets):
         logits, _, _ = net.apply(params, jnp.asarray(frames)[:, None], jnp.zeros((1, net.gru_size)),
                                  jnp.asarray(resets)[:, None])
         return np.concatenate([np.asarray(lg[:, 0]) for lg in logits], axis=-1)
+    apply = jax.jit(net.apply)
     h, prev, out = jnp.zeros((1, net.gru_size)), np.full(2, -1), []   # step by step: greedy feedback
     for frame, reset in zip(frames, resets):
         prev = np.full(2, -1) if reset else prev
-        logits, _, h = net.apply(params, jnp.asarray(frame)[None, None], h, jnp.asarray([[reset]]),
-                                 jnp.asarray(prev, jnp.int32)[None, None])
+        logits, _, h = apply(params, jnp.asarray(frame)[None, None], h, jnp.asarray([[reset]]),
+                             jnp.asarray(prev, jnp.int32)[None, None])
         out.append(np.concatenate([np.asarray(lg[0, 0]) for lg in logits]))
         prev = greedy(out[-1][None])[0]
     return np.asarray(out)

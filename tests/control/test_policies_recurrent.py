@@ -73,7 +73,7 @@ def test_closed_loop_carries_the_state_from_zeros(run_dir):
     # carried (and, to show the equality could fail, wiped before every cycle)
     env = FavbotEnv(pol.env_cfg.replace(action_mode="duration"))
     k_reset, _ = jax.random.split(jax.random.PRNGKey(SEED))
-    start = jax.vmap(env.reset, in_axes=(0, None))(jax.random.split(k_reset, EPISODES), env.default_params)
+    start = jax.jit(jax.vmap(env.reset, in_axes=(0, None)))(jax.random.split(k_reset, EPISODES), env.default_params)
     step = jax.jit(greedy_recurrent_env_action(ppo.make_network(pol.cfg, pol.env_cfg), pol.env_cfg))
     env_step = jax.jit(jax.vmap(env.step))
 

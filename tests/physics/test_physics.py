@@ -159,22 +159,31 @@ def test_kick_slots_hold_the_poisson_tail(params):
 def test_first_hit_on_arcs_matches_dense_sampling():
     """The analytic entry of a drive's arcs into a disc = the first of 20,000 sampled points."""
     rng = np.random.default_rng(0)
-    for trial in range(200):
-        tw = jnp.asarray([rng.uniform(0, 6), rng.uniform(-1, 1), rng.choice([0.0, rng.uniform(-1, 1)])], jnp.float32)
-        start = jnp.asarray([0.0, 0.0, rng.uniform(-np.pi, np.pi)], jnp.float32)
+    trials = []
+    for _ in range(200):
+        tw = [rng.uniform(0, 6), rng.uniform(-1, 1), rng.choice([0.0, rng.uniform(-1, 1)])]
+        start = [0.0, 0.0, rng.uniform(-np.pi, np.pi)]
         g = float(rng.uniform(0.5, 6.0))
-        star = jnp.asarray(rng.uniform(-15, 15, 2), jnp.float32)
-        path = dynamics.Path(start=start[None], length=jnp.asarray([g]), t0=jnp.zeros(1), rate=jnp.ones(1),
+        trials.append((tw, start, g, rng.uniform(-15, 15, 2)))
+    tw, start, g, star = (jnp.asarray(np.array(x), jnp.float32) for x in zip(*trials))
+
+    def hit_one(tw, start, g, star):
+        path = dynamics.Path(start=start[None], length=g[None], t0=jnp.zeros(1), rate=jnp.ones(1),
                              twist=tw[None], drift=jnp.zeros((1, 2)))
-        hit, t, pose = dynamics.first_hit(path, star, 4.0)
-        us = np.linspace(0, g, 20_000)
-        pts = np.asarray(jax.vmap(lambda u: dynamics.se2_step(start, tw, u))(jnp.asarray(us)))
-        inside = np.linalg.norm(pts[:, :2] - np.asarray(star), axis=1) <= 4.0
-        assert bool(hit) == bool(inside.any()), trial
-        if inside.any():
-            assert float(t) == pytest.approx(us[np.argmax(inside)], abs=2e-3 * g + 1e-4), trial
-            assert np.linalg.norm(np.asarray(pose[:2]) - np.asarray(star)) == pytest.approx(
-                4.0 if us[np.argmax(inside)] > 0 else np.linalg.norm(np.asarray(start[:2] - star)), abs=0.02)
+        return dynamics.first_hit(path, star, 4.0)
+
+    hit, t, pose = jax.jit(jax.vmap(hit_one))(tw, start, g, star)
+    us = np.linspace(0.0, 1.0, 20_000)[None] * np.asarray(g)[:, None]             # (200, 20000)
+    pts = np.asarray(jax.jit(jax.vmap(jax.vmap(dynamics.se2_step, (None, None, 0)), (0, 0, 0)))(
+        start, tw, jnp.asarray(us, jnp.float32)))
+    inside = np.linalg.norm(pts[..., :2] - np.asarray(star)[:, None], axis=-1) <= 4.0
+    for trial in range(len(trials)):
+        assert bool(hit[trial]) == bool(inside[trial].any()), trial
+        if inside[trial].any():
+            u0 = us[trial, np.argmax(inside[trial])]
+            assert float(t[trial]) == pytest.approx(u0, abs=2e-3 * float(g[trial]) + 1e-4), trial
+            assert np.linalg.norm(np.asarray(pose[trial, :2]) - np.asarray(star[trial])) == pytest.approx(
+                4.0 if u0 > 0 else np.linalg.norm(np.asarray(start[trial, :2] - star[trial])), abs=0.02)
 
 
 def test_se2_step_is_exact_arc():
@@ -193,8 +202,7 @@ def test_se2_step_is_exact_arc():
 
 def test_vmap_over_parameter_sets(params, cfg):
     keys = jax.random.split(jax.random.PRNGKey(0), 8)
-    batch = jax.vmap(lambda k: dynamics.perturb(k, params))(keys)
-    tabs = jax.vmap(model.twist_table)(batch)
+    tabs = jax.jit(lambda ks: jax.vmap(model.twist_table)(jax.vmap(lambda k: dynamics.perturb(k, params))(ks)))(keys)
     assert tabs.shape == (8, 100, 3)
     assert np.all(np.isfinite(np.asarray(tabs)))
     assert float(jnp.std(tabs[:, 8, 0])) > 0  # the robots differ
