@@ -29,6 +29,8 @@ import json
 import sys
 from pathlib import Path
 
+from favbot_rl.io import atomic_write_json, atomic_write_text
+
 NOMINAL = "in_distribution"
 #: (key, the row compared, the row it is compared against)
 COMPARISONS = (("set2_vs_set1", "set2", "set1"),
@@ -116,8 +118,6 @@ def markdown(s: dict) -> str:
 
 def write(out: str | Path, rows: list[dict] | None = None) -> dict:
     """``sensitivity.json`` / ``.md`` in ``out`` (rows: ``out/leaderboard.json``'s by default)."""
-    from favbot_rl.io import atomic_write_json, atomic_write_text
-
     out = Path(out)
     if rows is None:
         rows = json.loads((out / "leaderboard.json").read_text())["rows"]
