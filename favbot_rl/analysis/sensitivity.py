@@ -48,15 +48,20 @@ def _verdict(a: dict, b: dict) -> str:
     return "level"
 
 
+def _robots(rows: list[dict]) -> list[str]:
+    """The test sets that are robots of the comparison: the nominal one first, then the ensemble."""
+    return [NOMINAL] + sorted({r["test_set"] for r in rows if r["test_set"].startswith("ensemble/")})
+
+
 def applies(rows: list[dict]) -> bool:
     """Whether ``rows`` hold what the comparisons need: the nominal robot and an ensemble robot,
-    with Set 1, Set 2, the tuned table and a learned kind on each."""
-    sets = {r["test_set"] for r in rows}
+    with every compared table and a learned kind on each."""
     have = {(r["controller"], r["test_set"]) for r in rows}
     learned = {r["controller"] for r in rows if r["kind"] == "learned"}
-    robots = [t for t in sets if t == NOMINAL or t.startswith("ensemble/")]
-    return (NOMINAL in sets and len(robots) > 1 and bool(learned)
-            and all((c, t) in have for c in ("set1", "set2", "tuned", *learned) for t in robots))
+    tables = {c for _, a, b in COMPARISONS for c in (a, b) if c != "LEARNED"}
+    robots = _robots(rows)
+    return (len(robots) > 1 and bool(learned)
+            and all((c, t) in have for c in tables | learned for t in robots))
 
 
 def best_learned(rows: list[dict]) -> str:
@@ -72,7 +77,7 @@ def sensitivity(rows: list[dict]) -> dict:
     change of the time with failures, both rows' success, and the verdict; and per
     comparison the robots where its nominal verdict holds."""
     learned = best_learned(rows)
-    robots = [NOMINAL] + sorted({r["test_set"] for r in rows if r["test_set"].startswith("ensemble/")})
+    robots = _robots(rows)
     by = {(r["controller"], r["test_set"]): r for r in rows}
     table = []
     for robot in robots:
