@@ -79,9 +79,15 @@ def select(run: Path, last: int, on_training: bool = False) -> tuple[Path, list[
         rows.append({"checkpoint": ck.stem, "success": m["success_rate"]["mean"],
                      "mission_time_s": m["mission_time_s"]["mean"]})
         print(f"  {ck.stem}: success {rows[-1]['success']:.3f}, time {rows[-1]['mission_time_s']:.1f} s", flush=True)
-    ok = [r for r in rows if r["success"] >= 0.995] or [max(rows, key=lambda r: r["success"])]
-    best = min(ok, key=lambda r: r["mission_time_s"])
-    return run / "checkpoints" / f"{best['checkpoint']}.npz", rows
+    return run / "checkpoints" / f"{pick(rows)['checkpoint']}.npz", rows
+
+
+def pick(rows: list[dict], floor: float = 0.995) -> dict:
+    """The rule of ``select``: of the rows with success >= ``floor`` (else of every row with
+    the highest success), the one with the shortest mission time; the earliest on a tie."""
+    top = max(r["success"] for r in rows)
+    ok = [r for r in rows if r["success"] >= min(floor, top)]
+    return min(ok, key=lambda r: r["mission_time_s"])
 
 
 def sb3_learning_curve(run: Path) -> list[dict]:
