@@ -40,7 +40,7 @@ import jax.numpy as jnp
 from flax import struct
 
 from favbot_rl.config import to_dict
-from favbot_rl.physics import model
+from favbot_rl.physics import fastmath, model
 from favbot_rl.physics.params import RobotParams
 
 N_PIECE_NORMALS = 4    # per piece: speed OU end, its integral, heading diffusion end, its integral
@@ -312,10 +312,10 @@ def _arc_entry(start, tw, g, point, radius):
     dx, dy = cx - point[0], cy - point[1]
     dist = jnp.sqrt(dx * dx + dy * dy)
     cos_lim = (radius ** 2 - dist ** 2 - rho ** 2) / jnp.maximum(2.0 * dist * rho, _EPS)
-    a_c = jnp.arccos(jnp.clip(cos_lim, -1.0, 1.0))
-    alpha0 = jnp.arctan2(start[1] - cy, start[0] - cx)
-    beta = jnp.arctan2(dy, dx)
-    gam = jnp.mod(alpha0 - beta, 2.0 * jnp.pi)
+    a_c = fastmath.arccos(cos_lim)
+    alpha0 = fastmath.atan2(start[1] - cy, start[0] - cx)
+    beta = fastmath.atan2(dy, dx)
+    gam = fastmath.mod(alpha0 - beta, 2.0 * jnp.pi)
     two_pi = 2.0 * jnp.pi
     up = jnp.where(gam < a_c, a_c - gam, jnp.where(gam > two_pi - a_c, two_pi + a_c - gam, 0.0))
     down = jnp.where(gam < a_c, gam + a_c, jnp.where(gam > two_pi - a_c, gam - (two_pi - a_c), 0.0))
