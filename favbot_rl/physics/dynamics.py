@@ -290,19 +290,18 @@ def actuate(key, pose, ns: NoiseState, freq_khz, duration_s, p: RobotParams, *, 
 
 # ---------------------------------------------------------------- WHERE THE DRIVE PASSED
 
-def _arc_entry(start, tw, g, point, radius):
-    """Earliest operational time u in [0, g] at which the arc from ``start`` with twist
-    ``tw`` is within ``radius`` of ``point`` (analytic: a line or a circle), and whether
-    there is one."""
-    q = start[:2] - point
-    inside0 = jnp.sum(q * q) <= radius ** 2
-    c, s = jnp.cos(start[2]), jnp.sin(start[2])
-    wx, wy = c * tw[0] - s * tw[1], s * tw[0] + c * tw[1]        # world velocity at the start
-    omega = tw[2]
+def _arc_entry(start, w, omega, g, point, radius):
+    """Earliest operational time u in [0, g] at which the arc from ``start`` (x, y) with
+    world velocity ``w`` at its start and turn rate ``omega`` is within ``radius`` of
+    ``point`` (analytic: a line or a circle), and whether there is one."""
+    q = start - point
+    qq = q[0] * q[0] + q[1] * q[1]
+    inside0 = qq <= radius ** 2
+    wx, wy = w[0], w[1]
     # line: |q + u w|^2 = r^2
     ww = wx * wx + wy * wy
     qw = q[0] * wx + q[1] * wy
-    disc = qw * qw - ww * (jnp.sum(q * q) - radius ** 2)
+    disc = qw * qw - ww * (qq - radius ** 2)
     u_line = (-qw - jnp.sqrt(jnp.maximum(disc, 0.0))) / jnp.maximum(ww, _EPS)
     hit_line = (disc >= 0.0) & (ww > _EPS) & (u_line >= 0.0) & (u_line <= g)
     # circle: centre c0 = start + R(theta) (-v_l, v_t) / omega, radius rho = |v| / |omega|
@@ -332,11 +331,17 @@ def first_hit(path: Path, point, radius):
     ``t`` the physical time from the drive's start and ``pose`` the robot's pose there."""
     # the drift shifts each arc linearly in u: test the arc against the point moved back by
     # the drift at the drift-free entry, once (the error left is second order, ~1e-3 cm)
-    entry = jax.vmap(_arc_entry, in_axes=(0, 0, 0, 0, None))
+    entry = jax.vmap(_arc_entry, in_axes=(0, 0, 0, 0, 0, None))
     xy = jnp.broadcast_to(jnp.asarray(point)[:2], path.drift.shape)
-    hit0, u0 = entry(path.start, path.twist, path.length, xy, radius)
+    # each arc's world velocity at its start, once for both passes: left to itself XLA
+    # recomputes the sine and cosine in every fusion that reads them (4x, on CPU the bulk of
+    # this function's time)
+    c, s = jnp.cos(path.start[:, 2]), jnp.sin(path.start[:, 2])
+    tw = path.twist
+    w = jax.lax.optimization_barrier(jnp.stack([c * tw[:, 0] - s * tw[:, 1], s * tw[:, 0] + c * tw[:, 1]], -1))
+    hit0, u0 = entry(path.start[:, :2], w, tw[:, 2], path.length, xy, radius)
     u0 = jnp.where(hit0, u0, 0.0)
-    hit, u = entry(path.start, path.twist, path.length, xy - path.drift * u0[:, None], radius)
+    hit, u = entry(path.start[:, :2], w, tw[:, 2], path.length, xy - path.drift * u0[:, None], radius)
     t = jnp.where(hit, path.t0 + u * path.rate, jnp.inf)
     k = jnp.argmin(t)
     pose = se2_step(path.start[k], path.twist[k], u[k])
