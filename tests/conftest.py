@@ -1,5 +1,7 @@
-"""Shared test setup: a persistent XLA compilation cache, SB3 logs kept in pytest's tmp."""
+"""Shared test setup: a persistent XLA compilation cache, SB3 logs kept in pytest's tmp, and
+the repository's scripts (``benchmarks/``, ``experiments/``) importable by path."""
 
+import importlib.util
 import os
 from pathlib import Path
 
@@ -8,7 +10,8 @@ import pytest
 
 #: compiled XLA programs persist here between runs (a second run of the suite skips most
 #: compiles); subprocesses the tests start find it through the environment
-JAX_CACHE = Path(__file__).resolve().parents[1] / ".cache" / "jax"
+ROOT = Path(__file__).resolve().parents[1]
+JAX_CACHE = ROOT / ".cache" / "jax"
 os.environ.setdefault("JAX_COMPILATION_CACHE_DIR", str(JAX_CACHE))
 os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "1")
 jax.config.update("jax_compilation_cache_dir", os.environ["JAX_COMPILATION_CACHE_DIR"])
@@ -27,3 +30,16 @@ def _sb3_logs_in_pytest_tmp(tmp_path_factory):
         os.environ.pop("SB3_LOGDIR", None)
     else:
         os.environ["SB3_LOGDIR"] = old
+
+
+@pytest.fixture(scope="session")
+def load_script():
+    """``load_script("experiments/NAME.py")``: that script imported as a module (its ``main``
+    not run), for tests of a script's pieces."""
+    def load(relpath: str):
+        path = ROOT / relpath
+        spec = importlib.util.spec_from_file_location(path.stem, path)
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        return mod
+    return load

@@ -5,25 +5,19 @@ README gives the 20-kill count). Also, fast: a kill between the checkpoint and
 
 from __future__ import annotations
 
-import importlib.util
 import json
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
 
-
-def _bench():
-    spec = importlib.util.spec_from_file_location("kill_resume", ROOT / "benchmarks" / "kill_resume.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+@pytest.fixture(scope="module")
+def bench(load_script):
+    return load_script("benchmarks/kill_resume.py")
 
 
 @pytest.mark.slow
-def test_kill_at_random_points_then_resume(tmp_path, capsys):
-    assert _bench().main(["--kills", "3", "--updates", "12", "--seed", "1", "--workdir", str(tmp_path)]) == 0
+def test_kill_at_random_points_then_resume(bench, tmp_path, capsys):
+    assert bench.main(["--kills", "3", "--updates", "12", "--seed", "1", "--workdir", str(tmp_path)]) == 0
     assert "kills survived: 3/3" in capsys.readouterr().out
 
 

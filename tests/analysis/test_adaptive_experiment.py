@@ -3,20 +3,12 @@ minutes): a held-out robot's own-sweep table, the issue's checks and the report.
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import pytest
-
-ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
-def adaptive():
-    spec = importlib.util.spec_from_file_location("adaptive_experiment", ROOT / "experiments" / "adaptive.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+def adaptive(load_script):
+    return load_script("experiments/adaptive.py")
 
 
 def _row(name, kind, success, time_s, ci=True):

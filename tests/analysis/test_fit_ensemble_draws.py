@@ -4,26 +4,13 @@ flatter than the floor, the printed numbers are kept, and the same seed gives th
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-
 
 @pytest.fixture(scope="module")
-def fe():
-    sys.path.insert(0, str(ROOT / "experiments"))     # fit_ensemble imports fit_nominal_robot
-    try:
-        spec = importlib.util.spec_from_file_location("fit_ensemble", ROOT / "experiments" / "fit_ensemble.py")
-        mod = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(mod)
-        yield mod
-    finally:
-        sys.path.remove(str(ROOT / "experiments"))
+def fe(load_script):
+    return load_script("experiments/fit_ensemble.py")   # it puts experiments/ on sys.path itself
 
 
 def _row(t, f):

@@ -4,20 +4,12 @@ not only the first of them)."""
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import pytest
-
-ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
-def sp():
-    spec = importlib.util.spec_from_file_location("ship_policies", ROOT / "experiments" / "ship_policies.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+def sp(load_script):
+    return load_script("experiments/ship_policies.py")
 
 
 def _rows(*pairs):

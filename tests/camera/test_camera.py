@@ -293,16 +293,10 @@ def test_far_flat_card_thinner_than_a_pixel_keeps_its_true_ink(dist):
 
 # ---------------------------------------------------------------- speed-up guards (issue 3)
 
-def _reference_module():
+@pytest.fixture(scope="module")
+def ref(load_script):
     """benchmarks/render_reference.py: a frozen reference renderer (same scene model and noise)."""
-    import importlib.util
-    import pathlib
-
-    path = pathlib.Path(__file__).resolve().parents[2] / "benchmarks" / "render_reference.py"
-    spec = importlib.util.spec_from_file_location("render_reference", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("benchmarks/render_reference.py")
 
 
 def _wide_scenes(n, seed):
@@ -335,9 +329,8 @@ STATICS = [UPRIGHT, FLOOR, GENERAL, FLOOR.replace(star="general"), camera.Camera
 
 
 @pytest.mark.parametrize("static", STATICS, ids=lambda s: f"{s.mode}-{s.star}-{s.supersample}-{s.rows}")
-def test_matches_the_frozen_reference_renderer(static):
+def test_matches_the_frozen_reference_renderer(static, ref):
     """Same scene model and noise: the frozen old renderer differs by float rounding only."""
-    ref = _reference_module()
     poses, targets, params, seeds = _wide_scenes(1500, seed=11)
     new = jax.jit(jax.vmap(functools.partial(camera.render, static=static)))(poses, targets, params, seeds)
     old = jax.jit(jax.vmap(functools.partial(ref.render_reference, static=static)))(
@@ -360,7 +353,7 @@ def test_rows_the_card_cannot_reach_are_exactly_background(static):
     assert 0.2 < rows.mean() / static.rows < 0.8  # the scenes exercise both branches
 
 
-def test_uint8_conversion_saturates_and_extreme_levels_clip():
+def test_uint8_conversion_saturates_and_extreme_levels_clip(ref):
     """render relies on XLA's float -> uint8 conversion saturating (no explicit clip)."""
     x = jnp.array([-300.0, -0.5, 0.7, 254.99, 255.5, 256.0, 1e9, jnp.nan, jnp.inf, -jnp.inf])
     np.testing.assert_array_equal(np.asarray(jax.jit(lambda x: x.astype(jnp.uint8))(x)),
@@ -369,7 +362,6 @@ def test_uint8_conversion_saturates_and_extreme_levels_clip():
     noisy = camera.CameraParams(noise_std=0.2)
     assert np.all(frame(pose, target, noisy.replace(brightness=2.0)) == 255)
     assert np.all(frame(pose, target, noisy.replace(brightness=-2.0)) == 0)
-    ref = _reference_module()
     for b in (-0.45, 0.45):
         p = noisy.replace(brightness=b)
         old = jax.jit(ref.render_reference, static_argnames="static")(pose, target, p, 3, static=UPRIGHT)
