@@ -3,6 +3,7 @@
     JAX_PLATFORMS=cpu python experiments/adaptive.py --out experiments/results/adaptive
         [--episodes 1000] [--seed 1000] [--trials 16] [--jobs N]
         [--adaptive NAME|RUN ...] [--memoryless NAME|RUN ...] [--nominal NAME|RUN ...]
+    JAX_PLATFORMS=cpu python experiments/adaptive.py --out DIR --known-scale-only   # add that row
 
 Held-out robots (``ROBOTS``): every resonance x0.90 and x1.10 on glass, and the nominal robot on
 Teflon, with the nominal robot for reference. The adaptive kinds were trained on resonance scales
@@ -14,6 +15,9 @@ floor; its held-out robot is the nominal build.
 Rows on each robot, same episodes (``analysis.benchmark``):
 
 * ``set1`` (the paper's table) and ``tuned`` (the nominal robot's tuned table): no adaptation;
+* ``tuned-scaled`` (shifted robots): the nominal tuned table with every frequency x the robot's
+  resonance scale (``ActuationTable.resonance_scaled``), i.e. the scale told, not found: what a
+  controller that identified the scale exactly could reach with the nominal table, no sweep;
 * ``own-sweep``: the table ``make-table``'s rule picks from that robot's own sweep
   (``favbot-rl sweep --set ...``, ``--trials`` trials per frequency, seed 77): the paper's manual
   procedure. Its cost in robot time, 100 frequencies x trials x 6.67 s of driving, is reported
@@ -62,6 +66,37 @@ def own_sweep_table(name: str, sets: tuple[str, ...], out: Path, trials: int) ->
         if cli(["make-table", "--sweep", str(sweep_dir / "sweep.json"), "--out", str(table)]) != 0:
             raise SystemExit(f"make-table for {name} failed")
     return table
+
+
+def robot_scale(sets: tuple[str, ...]) -> float | None:
+    """The ``robot.f0_scale`` of a held-out robot's overrides (None: the nominal resonances)."""
+    vals = [float(x.split("=", 1)[1]) for x in sets if x.startswith("robot.f0_scale=")]
+    return vals[0] if vals else None
+
+
+def known_scale_table(name: str, sets: tuple[str, ...], out: Path) -> Path | None:
+    """``tables/<robot>-tuned-scaled.yaml``: the tuned table x the robot's resonance scale."""
+    import yaml
+
+    from favbot_rl.actuation import load_table
+    from favbot_rl.io import atomic_write_text
+
+    scale = robot_scale(sets)
+    if scale is None:
+        return None
+    path = out / "tables" / f"{name}-tuned-scaled.yaml"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(path, f"# The tuned table with every frequency x {scale:g} (experiments/adaptive.py: "
+                            "the robot's resonance scale told)\n"
+                      + yaml.safe_dump(load_table("tuned").resonance_scaled(scale).to_dict(), sort_keys=False))
+    return path
+
+
+def _insert_row(rows: list[dict], row: dict, after: str = "tuned") -> list[dict]:
+    """``rows`` with ``row`` in place of a row of its name, else after ``after``."""
+    rows = [r for r in rows if r["controller"] != row["controller"]]
+    i = next((j + 1 for j, r in enumerate(rows) if r["controller"] == after), len(rows))
+    return rows[:i] + [row] + rows[i:]
 
 
 def turns_by_scale(scales=(0.85, 0.9, 0.95, 1.0, 1.05, 1.1, 1.15)) -> dict:
@@ -135,7 +170,9 @@ def markdown(results: dict, meta: dict, check_rows: list[dict]) -> str:
              "over training seeds, Student-t 95 % CI across seeds); mission time over successes; time with "
              "failures counted at the 300 s limit. `own-sweep`: the table make-table makes from the robot's "
              f"own {meta['trials']}-trial sweep, which costs {meta['sweep_cost_h']:.2f} h of driving "
-             "(100 frequencies x trials x 6.67 s) before the first mission.", ""]
+             "(100 frequencies x trials x 6.67 s) before the first mission. `tuned-scaled`: the nominal "
+             "tuned table with every frequency x the robot's resonance scale, the scale told (no sweep, no "
+             "identification): the ceiling of a controller that finds the scale and keeps the nominal table.", ""]
     for robot, res in results.items():
         lines += [f"## {robot} (`{' '.join(ROBOTS[robot]) or 'nominal'}`)", "",
                   "| controller | kind | seeds | success | mission time (s) | time with failures (s) |",
@@ -170,7 +207,10 @@ def markdown(results: dict, meta: dict, check_rows: list[dict]) -> str:
                      else f"the star first in view at cycle {ep['first_in_view_cycle']}")
                   + f". Frequencies (kHz) per cycle: {ep['freq_khz']}; durations (s): "
                   f"{ep['duration_s']}."]
-    lines += ["", "Regenerate: `" + meta["command"] + "`", ""]
+    lines += ["", "Regenerate: `" + meta["command"] + "`"]
+    if meta.get("known_scale_command"):
+        lines += ["", "The `tuned-scaled` rows: `" + meta["known_scale_command"] + "`"]
+    lines.append("")
     return "\n".join(lines)
 
 
@@ -244,6 +284,9 @@ def main(argv=None) -> int:
     ap.add_argument("--robots", nargs="+", default=list(ROBOTS), choices=list(ROBOTS))
     ap.add_argument("--jobs", type=int, default=1, help="worker processes per robot (favbot-rl benchmark --jobs)")
     ap.add_argument("--figure-only", action="store_true", help="only the episode figure (episode.png)")
+    ap.add_argument("--known-scale-only", action="store_true",
+                    help="only evaluate the tuned-scaled row on the shifted robots and merge it into "
+                         "OUT/results.json (the other rows are kept)")
     ap.add_argument("--report-only", action="store_true",
                     help="only rewrite results.md and the checks from OUT/results.json (no evaluation)")
     args = ap.parse_args(argv)
@@ -257,6 +300,28 @@ def main(argv=None) -> int:
         atomic_write_json(args.out / "results.json", data)
         atomic_write_text(args.out / "results.md", markdown(data["results"], data["meta"], data["checks"]))
         print(f"-> {args.out}/results.md (report only)")
+        return 0
+    if args.known_scale_only:
+        from favbot_rl.io import atomic_write_json, atomic_write_text
+        data = json.loads((args.out / "results.json").read_text())
+        for robot in args.robots:
+            table = known_scale_table(robot, ROBOTS[robot], args.out)
+            if table is None or robot not in data["results"]:
+                continue
+            cfg = BenchmarkConfig(episodes=data["meta"]["episodes"], seed=data["meta"]["seed"],
+                                  test_sets=(TestSet(robot, "static", ROBOTS[robot]),),
+                                  controllers=(ControllerSpec("tuned-scaled", "tuned_table", "table", str(table)),),
+                                  shipped_policies=False, ensemble=False)
+            res = run_benchmark(cfg, args.out / "known_scale" / robot, jobs=1, progress=lambda s: print(s, flush=True),
+                                command="python experiments/adaptive.py " + " ".join(sys.argv[1:]))
+            data["results"][robot]["rows"] = _insert_row(data["results"][robot]["rows"], res["rows"][0])
+        data["meta"]["known_scale_command"] = "JAX_PLATFORMS=cpu python experiments/adaptive.py " + " ".join(sys.argv[1:])
+        nominal = next((r["controller"] for r in data["results"].get("nominal", {}).get("rows", [])
+                        if r["controller"] == "ppo-freq-duration"), None)
+        data["checks"] = checks(data["results"], "ppo-adaptive", nominal)
+        atomic_write_json(args.out / "results.json", data)
+        atomic_write_text(args.out / "results.md", markdown(data["results"], data["meta"], data["checks"]))
+        print(f"-> {args.out}/results.md (tuned-scaled rows merged)")
         return 0
     if args.figure_only:
         ep = episode_figure(args.adaptive[0], ROBOTS["f0_-10"], args.out / "episode.png", seed=args.seed)
@@ -279,6 +344,9 @@ def main(argv=None) -> int:
         if robot != "nominal":
             own = own_sweep_table(robot, sets, args.out, args.trials)
             fixed.append(ControllerSpec("own-sweep", "sweep_table", "table", str(own)))
+        known = known_scale_table(robot, sets, args.out)
+        if known is not None:
+            fixed.insert(2, ControllerSpec("tuned-scaled", "tuned_table", "table", str(known)))
         cfg = BenchmarkConfig(episodes=args.episodes, seed=args.seed, test_sets=(TestSet(robot, "static", sets),),
                               controllers=tuple(fixed), learned=tuple(learned), shipped_policies=False,
                               ensemble=False)

@@ -276,6 +276,20 @@ class ActuationTable:
             out[mode.key] = ModeSetting.from_units(s.freq_khz, n)
         return ActuationTable(**out)
 
+    def resonance_scaled(self, scale: float) -> "ActuationTable":
+        """The table for a robot whose every resonance is x ``scale``: each frequency x
+        ``scale``, rounded half up to a commandable kHz (clipped to 1..100); durations kept.
+        Every drive then sits at the same place on its mode's response, to the 1 kHz grid."""
+        if isinstance(scale, bool) or not isinstance(scale, numbers.Real) \
+                or not math.isfinite(scale) or scale <= 0:
+            raise ValueError(f"resonance scale {scale!r} must be a finite number > 0")
+        out = {}
+        for mode in Mode:
+            s = self[mode]
+            f = min(max(math.floor(s.freq_khz * scale + 0.5), FREQ_MIN_KHZ), FREQ_MAX_KHZ)
+            out[mode.key] = ModeSetting(f, s.duration_s)
+        return ActuationTable(**out)
+
     def to_dict(self) -> dict[str, dict[str, Any]]:
         """Plain mapping in the YAML layout (``from_dict`` inverts it)."""
         return to_dict(self)

@@ -80,6 +80,20 @@ def test_scaled():
         t.scaled(20)
 
 
+def test_resonance_scaled():
+    t = load_table("tuned")
+    low, high = t.resonance_scaled(0.9), t.resonance_scaled(1.1)
+    assert [low[m].freq_khz for m in Mode] == [round(t[m].freq_khz * 0.9 + 1e-9) for m in Mode]
+    assert low.search.freq_khz == 51 and high.search.freq_khz == 63     # 57 x 0.9, 57 x 1.1
+    assert low.right.freq_khz == 5 and high.right.freq_khz == 6         # 4.5 and 5.5 round half up
+    assert [high[m].duration_s for m in Mode] == [t[m].duration_s for m in Mode]
+    assert t.resonance_scaled(1.0) == t
+    assert t.resonance_scaled(0.01).search.freq_khz == 1 and t.resonance_scaled(5).search.freq_khz == 100
+    for bad in (0, -0.5, float("nan"), True):
+        with pytest.raises(ValueError, match="resonance scale"):
+            t.resonance_scaled(bad)
+
+
 def test_yaml_errors_name_mode_and_value(tmp_path):
     def write(text):
         path = tmp_path / "t.yaml"

@@ -63,3 +63,25 @@ def test_the_turning_band_moves_with_the_resonance_scale(adaptive):
     cw = [r["fastest_cw_khz"] for r in tb["per_scale"]]
     assert cw[0] < cw[1] < cw[2] and cw[1] == 57        # the nominal robot's SEARCH frequency
     assert tb["best_worst_case_cw_rad_s"] < 0.05          # no one frequency turns all three well
+
+
+def test_known_scale_table_scales_the_tuned_table(adaptive, tmp_path):
+    from favbot_rl.actuation import Mode, load_table
+    assert adaptive.robot_scale(adaptive.ROBOTS["f0_+10"]) == 1.10
+    assert adaptive.robot_scale(adaptive.ROBOTS["teflon"]) is None
+    assert adaptive.known_scale_table("teflon", adaptive.ROBOTS["teflon"], tmp_path) is None
+    path = adaptive.known_scale_table("f0_-10", adaptive.ROBOTS["f0_-10"], tmp_path)
+    t, tuned = load_table(str(path)), load_table("tuned")
+    assert t == tuned.resonance_scaled(0.9) and t.search.freq_khz == 51
+    assert [t[m].duration_s for m in Mode] == [tuned[m].duration_s for m in Mode]
+
+
+def test_insert_row_replaces_or_places_after_tuned(adaptive):
+    rows = [_row("set1", "paper_table", 0.5, 200.0), _row("tuned", "tuned_table", 0.9, 70.0),
+            _row("own-sweep", "sweep_table", 0.97, 90.0)]
+    new = _row("tuned-scaled", "tuned_table", 0.98, 85.0)
+    once = adaptive._insert_row(rows, new)
+    assert [r["controller"] for r in once] == ["set1", "tuned", "tuned-scaled", "own-sweep"]
+    twice = adaptive._insert_row(once, _row("tuned-scaled", "tuned_table", 0.5, 99.0))
+    assert [r["controller"] for r in twice] == ["set1", "tuned", "tuned-scaled", "own-sweep"]
+    assert twice[2]["success"]["mean"] == 0.5
