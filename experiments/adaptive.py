@@ -18,6 +18,9 @@ Rows on each robot, same episodes (``analysis.benchmark``):
 * ``tuned-scaled`` (shifted robots): the nominal tuned table with every frequency x the robot's
   resonance scale (``ActuationTable.resonance_scaled``), i.e. the scale told, not found: what a
   controller that identified the scale exactly could reach with the nominal table, no sweep;
+* ``ppo-freq-duration-scaled`` (shifted robots): the nominal ``ppo-freq-duration`` policies with
+  every frequency x the robot's scale (``control.rescale``), the scale told, the same ceiling for
+  the best learned kind;
 * ``own-sweep``: the table ``make-table``'s rule picks from that robot's own sweep
   (``favbot-rl sweep --set ...``, ``--trials`` trials per frequency, seed 77): the paper's manual
   procedure. Its cost in robot time, 100 frequencies x trials x 6.67 s of driving, is reported
@@ -90,6 +93,15 @@ def known_scale_table(name: str, sets: tuple[str, ...], out: Path) -> Path | Non
                             "the robot's resonance scale told)\n"
                       + yaml.safe_dump(load_table("tuned").resonance_scaled(scale).to_dict(), sort_keys=False))
     return path
+
+
+def known_scale_learned(nominal: list[str], sets: tuple[str, ...]) -> tuple:
+    """The nominal policies driven with every frequency x the robot's resonance scale (the scale
+    told: ``control.rescale``), as one learned row; () for a robot of nominal resonances."""
+    scale = robot_scale(sets)
+    if scale is None or not nominal:
+        return ()
+    return (LearnedSpec("ppo-freq-duration-scaled", tuple(nominal), freq_scale=scale),)
 
 
 def _insert_row(rows: list[dict], row: dict, after: str = "tuned") -> list[dict]:
@@ -172,7 +184,8 @@ def markdown(results: dict, meta: dict, check_rows: list[dict]) -> str:
              f"own {meta['trials']}-trial sweep, which costs {meta['sweep_cost_h']:.2f} h of driving "
              "(100 frequencies x trials x 6.67 s) before the first mission. `tuned-scaled`: the nominal "
              "tuned table with every frequency x the robot's resonance scale, the scale told (no sweep, no "
-             "identification): the ceiling of a controller that finds the scale and keeps the nominal table.", ""]
+             "identification): the ceiling of a controller that finds the scale and keeps the nominal table; "
+             "`ppo-freq-duration-scaled`: the nominal policies with their frequencies x the scale, likewise.", ""]
     for robot, res in results.items():
         lines += [f"## {robot} (`{' '.join(ROBOTS[robot]) or 'nominal'}`)", "",
                   "| controller | kind | seeds | success | mission time (s) | time with failures (s) |",
@@ -285,7 +298,8 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=1, help="worker processes per robot (favbot-rl benchmark --jobs)")
     ap.add_argument("--figure-only", action="store_true", help="only the episode figure (episode.png)")
     ap.add_argument("--known-scale-only", action="store_true",
-                    help="only evaluate the tuned-scaled row on the shifted robots and merge it into "
+                    help="only evaluate the tuned-scaled and ppo-freq-duration-scaled rows on the shifted robots "
+                         "and merge them into "
                          "OUT/results.json (the other rows are kept)")
     ap.add_argument("--report-only", action="store_true",
                     help="only rewrite results.md and the checks from OUT/results.json (no evaluation)")
@@ -311,10 +325,15 @@ def main(argv=None) -> int:
             cfg = BenchmarkConfig(episodes=data["meta"]["episodes"], seed=data["meta"]["seed"],
                                   test_sets=(TestSet(robot, "static", ROBOTS[robot]),),
                                   controllers=(ControllerSpec("tuned-scaled", "tuned_table", "table", str(table)),),
+                                  learned=known_scale_learned(args.nominal, ROBOTS[robot]),
                                   shipped_policies=False, ensemble=False)
-            res = run_benchmark(cfg, args.out / "known_scale" / robot, jobs=1, progress=lambda s: print(s, flush=True),
+            res = run_benchmark(cfg, args.out / "known_scale" / robot, jobs=args.jobs,
+                                progress=lambda s: print(s, flush=True),
                                 command="python experiments/adaptive.py " + " ".join(sys.argv[1:]))
-            data["results"][robot]["rows"] = _insert_row(data["results"][robot]["rows"], res["rows"][0])
+            rows = data["results"][robot]["rows"]
+            for row in res["rows"]:
+                rows = _insert_row(rows, row, after="tuned" if row["kind"] != "learned" else "ppo-freq-duration")
+            data["results"][robot]["rows"] = rows
         data["meta"]["known_scale_command"] = "JAX_PLATFORMS=cpu python experiments/adaptive.py " + " ".join(sys.argv[1:])
         nominal = next((r["controller"] for r in data["results"].get("nominal", {}).get("rows", [])
                         if r["controller"] == "ppo-freq-duration"), None)
@@ -348,7 +367,8 @@ def main(argv=None) -> int:
         if known is not None:
             fixed.insert(2, ControllerSpec("tuned-scaled", "tuned_table", "table", str(known)))
         cfg = BenchmarkConfig(episodes=args.episodes, seed=args.seed, test_sets=(TestSet(robot, "static", sets),),
-                              controllers=tuple(fixed), learned=tuple(learned), shipped_policies=False,
+                              controllers=tuple(fixed),
+                              learned=tuple(learned) + known_scale_learned(args.nominal, sets), shipped_policies=False,
                               ensemble=False)
         t = time.perf_counter()
         res = run_benchmark(cfg, args.out / robot, jobs=args.jobs, progress=lambda s: print(s, flush=True),

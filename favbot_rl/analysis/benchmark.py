@@ -65,6 +65,15 @@ class LearnedSpec:
     """A learned policy kind: its policies (one per training seed)."""
     name: str                       # row label (the kind)
     policies: tuple[str, ...]       # shipped policy names or run directories
+    freq_scale: float | None = None  # drive each frequency x this (control.rescale: a robot whose
+    #                                  resonances are scaled, the scale told); None: as trained
+
+    def __post_init__(self):
+        if self.freq_scale is not None and not (isinstance(self.freq_scale, (int, float))
+                                                and not isinstance(self.freq_scale, bool)
+                                                and 0.5 <= self.freq_scale <= 2.0):
+            raise ValueError(f"benchmark: learned {self.name!r}: freq_scale must be a number in "
+                             f"[0.5, 2], got {self.freq_scale!r}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -191,9 +200,15 @@ def run_unit(unit: dict) -> list[dict]:
     for name in unit["policies"]:
         ctrl, pol = policy_controller(name)
         if first is None:
+            if unit.get("freq_scale") is not None:
+                from favbot_rl.control.rescale import resonance_rescaled
+                ctrl = resonance_rescaled(ctrl, unit["freq_scale"])
             first = (ctrl, pol)
         elif _same_network(first[1], pol):   # reuse the first policy's compiled rollout
             ctrl = ctrl._replace(act=first[0].act, init_memory=first[0].init_memory)
+        elif unit.get("freq_scale") is not None:
+            from favbot_rl.control.rescale import resonance_rescaled
+            ctrl = resonance_rescaled(ctrl, unit["freq_scale"])
         for ts in test_sets:
             env = test_set_env(ts, derived, interface=pol.env_cfg)
             m = evaluate(ctrl, "set1", episodes, seed, env.scenario, env, max_cycles=shortest_cap(env))
@@ -215,7 +230,8 @@ def make_units(cfg: BenchmarkConfig, derived_dir: str | Path) -> list[dict]:
         if specs:
             units.append({**common, "type": "fixed", "name": family, "controllers": specs})
     for k in learned:
-        units.append({**common, "type": "learned", "name": k.name, "row": k.name, "policies": list(k.policies)})
+        units.append({**common, "type": "learned", "name": k.name, "row": k.name, "policies": list(k.policies),
+                      "freq_scale": k.freq_scale})
     return units
 
 
