@@ -22,7 +22,6 @@ with a Student-t 95 % CI across them.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path
