@@ -141,6 +141,21 @@ def check_drivable_table(table: "ActuationTable", what: str = "table") -> "Actua
     return table
 
 
+def check_scale(value: Any, what: str) -> float:
+    """``value`` as a float if it is a finite real number > 0, else a ``ValueError`` naming ``what``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) \
+            or value <= 0:
+        raise ValueError(f"{what} {value!r} must be a finite number > 0")
+    return float(value)
+
+
+def scaled_freq_khz(freq_khz, scale, xp=np):
+    """The commandable frequency (kHz, as a float array of ``xp``) nearest ``freq_khz`` x ``scale``,
+    half up, clipped to 1..100: where a robot whose resonances are x ``scale`` responds as the
+    nominal one does at ``freq_khz`` (``ActuationTable.resonance_scaled``, ``control.rescale``)."""
+    return xp.clip(xp.floor(xp.asarray(freq_khz, xp.float32) * scale + 0.5), FREQ_MIN_KHZ, FREQ_MAX_KHZ)
+
+
 def encode_setting(freq_khz, duration_s) -> np.ndarray:
     """int32 (..., 2): the ``duration``-mode env action ``(k, j)`` of settings
     (``freq_khz`` integer kHz, ``duration_s`` multiples of 100 ms in the action range);
@@ -263,9 +278,7 @@ class ActuationTable:
 
     def scaled(self, factor: float) -> "ActuationTable":
         """Same frequencies, durations x ``factor``, rounded to 100 ms (half up, min 100 ms)."""
-        if isinstance(factor, bool) or not isinstance(factor, numbers.Real) \
-                or not math.isfinite(factor) or factor <= 0:
-            raise ValueError(f"scale factor {factor!r} must be a finite number > 0")
+        check_scale(factor, "scale factor")
         out = {}
         for mode in Mode:
             s = self[mode]
@@ -280,14 +293,11 @@ class ActuationTable:
         """The table for a robot whose every resonance is x ``scale``: each frequency x
         ``scale``, rounded half up to a commandable kHz (clipped to 1..100); durations kept.
         Every drive then sits at the same place on its mode's response, to the 1 kHz grid."""
-        if isinstance(scale, bool) or not isinstance(scale, numbers.Real) \
-                or not math.isfinite(scale) or scale <= 0:
-            raise ValueError(f"resonance scale {scale!r} must be a finite number > 0")
+        check_scale(scale, "resonance scale")
         out = {}
         for mode in Mode:
             s = self[mode]
-            f = min(max(math.floor(s.freq_khz * scale + 0.5), FREQ_MIN_KHZ), FREQ_MAX_KHZ)
-            out[mode.key] = ModeSetting(f, s.duration_s)
+            out[mode.key] = ModeSetting(int(scaled_freq_khz(s.freq_khz, scale)), s.duration_s)
         return ActuationTable(**out)
 
     def to_dict(self) -> dict[str, dict[str, Any]]:

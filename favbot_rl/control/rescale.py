@@ -12,31 +12,25 @@ online and keeps the nominal policy (``experiments/adaptive.py``).
 
 from __future__ import annotations
 
-import math
-import numbers
-
 import jax.numpy as jnp
 
-from favbot_rl.actuation import FREQ_MAX_KHZ, FREQ_MIN_KHZ
+from favbot_rl.actuation import check_scale, scaled_freq_khz
 from favbot_rl.control.table import Controller
 
 
 def scale_freq_index(k: jnp.ndarray, scale: float) -> jnp.ndarray:
     """Frequency action indices ``k`` (``k + 1`` kHz) of the nominal robot -> those of the robot
     whose resonances are x ``scale`` (same dtype)."""
-    f = jnp.clip(jnp.floor((k + 1).astype(jnp.float32) * scale + 0.5), FREQ_MIN_KHZ, FREQ_MAX_KHZ)
-    return (f - 1).astype(k.dtype)
+    return (scaled_freq_khz(k + 1, scale, jnp) - 1).astype(k.dtype)
 
 
 def resonance_rescaled(ctrl: Controller, scale: float) -> Controller:
     """``ctrl`` (a policy: it has ``act``) driving a robot whose every resonance is x ``scale``."""
-    if isinstance(scale, bool) or not isinstance(scale, numbers.Real) or not math.isfinite(scale) \
-            or scale <= 0:
-        raise ValueError(f"resonance scale {scale!r} must be a finite number > 0")
+    scale = check_scale(scale, "resonance scale")
     if ctrl.act is None:
         raise ValueError(f"controller {ctrl.name!r} drives a table: scale the table instead "
                          "(ActuationTable.resonance_scaled)")
-    scale, act = float(scale), ctrl.act
+    act = ctrl.act
 
     def rescale(a):
         return a.at[..., 0].set(scale_freq_index(a[..., 0], scale))
