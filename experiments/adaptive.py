@@ -227,6 +227,18 @@ def markdown(results: dict, meta: dict, check_rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def rewrite_report(out: Path, data: dict, what: str) -> None:
+    """``OUT/results.json`` and ``results.md`` again from ``data``, the checks recomputed."""
+    from favbot_rl.io import atomic_write_json, atomic_write_text
+
+    nominal = next((r["controller"] for r in data["results"].get("nominal", {}).get("rows", [])
+                    if r["controller"] == "ppo-freq-duration"), None)
+    data["checks"] = checks(data["results"], "ppo-adaptive", nominal)
+    atomic_write_json(out / "results.json", data)
+    atomic_write_text(out / "results.md", markdown(data["results"], data["meta"], data["checks"]))
+    print(f"-> {out}/results.md ({what})")
+
+
 def episode_figure(policy: str, sets: tuple[str, ...], path: Path, episodes: int = 16, seed: int = 1000) -> dict:
     """One episode of ``policy`` on the robot of ``sets``: the frequency and duration chosen per
     cycle, the heading, the star's bearing in the 60 deg view, and the path. The episode shown
@@ -305,18 +317,11 @@ def main(argv=None) -> int:
                     help="only rewrite results.md and the checks from OUT/results.json (no evaluation)")
     args = ap.parse_args(argv)
     if args.report_only:
-        from favbot_rl.io import atomic_write_json, atomic_write_text
         data = json.loads((args.out / "results.json").read_text())
-        nominal = next((r["controller"] for r in data["results"].get("nominal", {}).get("rows", [])
-                        if r["controller"] == "ppo-freq-duration"), None)
-        data["checks"] = checks(data["results"], "ppo-adaptive", nominal)
         data["meta"].setdefault("turns", turns_by_scale())
-        atomic_write_json(args.out / "results.json", data)
-        atomic_write_text(args.out / "results.md", markdown(data["results"], data["meta"], data["checks"]))
-        print(f"-> {args.out}/results.md (report only)")
+        rewrite_report(args.out, data, "report only")
         return 0
     if args.known_scale_only:
-        from favbot_rl.io import atomic_write_json, atomic_write_text
         data = json.loads((args.out / "results.json").read_text())
         for robot in args.robots:
             table = known_scale_table(robot, ROBOTS[robot], args.out)
@@ -335,18 +340,12 @@ def main(argv=None) -> int:
                 rows = _insert_row(rows, row, after="tuned" if row["kind"] != "learned" else "ppo-freq-duration")
             data["results"][robot]["rows"] = rows
         data["meta"]["known_scale_command"] = "JAX_PLATFORMS=cpu python experiments/adaptive.py " + " ".join(sys.argv[1:])
-        nominal = next((r["controller"] for r in data["results"].get("nominal", {}).get("rows", [])
-                        if r["controller"] == "ppo-freq-duration"), None)
-        data["checks"] = checks(data["results"], "ppo-adaptive", nominal)
-        atomic_write_json(args.out / "results.json", data)
-        atomic_write_text(args.out / "results.md", markdown(data["results"], data["meta"], data["checks"]))
-        print(f"-> {args.out}/results.md (tuned-scaled rows merged)")
+        rewrite_report(args.out, data, "scale-told rows merged")
         return 0
     if args.figure_only:
         ep = episode_figure(args.adaptive[0], ROBOTS["f0_-10"], args.out / "episode.png", seed=args.seed)
         print(json.dumps(ep))
         return 0
-    from favbot_rl.io import atomic_write_json, atomic_write_text
 
     learned = [LearnedSpec("ppo-adaptive", tuple(args.adaptive))]
     if args.memoryless:
@@ -388,12 +387,9 @@ def main(argv=None) -> int:
             "policies": {k.name: list(k.policies) for k in learned}, "model": model_version(load_robot("favbot")),
             "wall_s": time.perf_counter() - t0,
             "command": "JAX_PLATFORMS=cpu python experiments/adaptive.py " + " ".join(sys.argv[1:])}
-    check_rows = checks(results, "ppo-adaptive", "ppo-freq-duration" if args.nominal else None)
     meta["turns"] = turns_by_scale()
     meta["episode"] = episode_figure(args.adaptive[0], ROBOTS["f0_-10"], args.out / "episode.png", seed=args.seed)
-    atomic_write_json(args.out / "results.json", {"meta": meta, "results": results, "checks": check_rows})
-    atomic_write_text(args.out / "results.md", markdown(results, meta, check_rows))
-    print(f"-> {args.out}/results.md ({meta['wall_s']:.0f} s)")
+    rewrite_report(args.out, {"meta": meta, "results": results}, f"{meta['wall_s']:.0f} s")
     return 0
 
 
