@@ -183,6 +183,7 @@ def run_unit(unit: dict) -> list[dict]:
     from favbot_rl.analysis.tune_table import shortest_cap
     from favbot_rl.control.learned import policy_controller
     from favbot_rl.control.registry import make_controller
+    from favbot_rl.control.rescale import resonance_rescaled
 
     episodes, seed, derived = unit["episodes"], unit["seed"], unit["derived_dir"]
     test_sets = [TestSet(**t) for t in unit["test_sets"]]
@@ -199,16 +200,11 @@ def run_unit(unit: dict) -> list[dict]:
     first = None
     for name in unit["policies"]:
         ctrl, pol = policy_controller(name)
-        if first is None:
-            if unit.get("freq_scale") is not None:
-                from favbot_rl.control.rescale import resonance_rescaled
-                ctrl = resonance_rescaled(ctrl, unit["freq_scale"])
-            first = (ctrl, pol)
-        elif _same_network(first[1], pol):   # reuse the first policy's compiled rollout
+        if first is not None and _same_network(first[1], pol):   # reuse the first's compiled rollout
             ctrl = ctrl._replace(act=first[0].act, init_memory=first[0].init_memory)
-        elif unit.get("freq_scale") is not None:
-            from favbot_rl.control.rescale import resonance_rescaled
+        elif unit.get("freq_scale") is not None:                 # (the first's act is scaled already)
             ctrl = resonance_rescaled(ctrl, unit["freq_scale"])
+        first = first or (ctrl, pol)
         for ts in test_sets:
             env = test_set_env(ts, derived, interface=pol.env_cfg)
             m = evaluate(ctrl, "set1", episodes, seed, env.scenario, env, max_cycles=shortest_cap(env))
