@@ -32,6 +32,11 @@ def register(sub) -> None:
                    help="override (repeatable): env.<field>, env.scenario.<field>, robot.<field>, "
                         "robot.f0_scale, camera.<field>; e.g. robot.f0_scale=0.95, "
                         "env.scenario.distance_cm=[60,90]")
+    p.add_argument("--freq-scale", type=float, default=None, metavar="S",
+                   help="drive every commanded frequency x S (rounded to a commandable kHz), for a "
+                        "robot whose resonances are all x S: the table's ActuationTable.resonance_scaled, "
+                        "a policy's control.rescale; e.g. with --set robot.f0_scale=0.9 --freq-scale 0.9 "
+                        "(the scale told, not found). Not for --controller random")
     p.add_argument("--out", required=True, type=Path, help="output directory")
     p.set_defaults(func=run)
 
@@ -56,6 +61,12 @@ def run(args) -> int:
         raise ValueError(f"--episodes must be an integer >= 1, got {args.episodes}")
     if args.seed < 0:
         raise ValueError(f"--seed must be an integer >= 0, got {args.seed}")
+    if args.freq_scale is not None:
+        from favbot_rl.actuation import check_scale
+        check_scale(args.freq_scale, "--freq-scale")
+        if args.controller == "random":
+            raise ValueError("--freq-scale scales a table's or a policy's frequencies; "
+                             "--controller random draws them uniformly (give table, oracle or policy)")
     env_cfg, extra = None, {}
     from favbot_rl.config import to_dict
 
@@ -77,6 +88,12 @@ def run(args) -> int:
             raise ValueError("--policy is only for --controller policy")
         controller = make_controller(args.controller)   # ValueError lists the valid names
     table = load_table(args.actuation)               # ConfigError (a ValueError) lists set1, set2
+    if args.freq_scale is not None:
+        if args.controller == "policy":
+            from favbot_rl.control.rescale import resonance_rescaled
+            controller = resonance_rescaled(controller, args.freq_scale)
+        else:
+            table = table.resonance_scaled(args.freq_scale)
     if args.controller != "policy":
         check_drivable_table(table, f"--actuation {args.actuation}")
     if args.controller == "policy" and args.scenario is None:
@@ -100,6 +117,7 @@ def run(args) -> int:
     metrics["actuation_name"] = str(args.actuation) if args.controller != "policy" else None
     metrics["scenario_name"] = str(scenario_name)
     metrics["overrides"] = list(args.sets)
+    metrics["freq_scale"] = args.freq_scale
     path = atomic_write_json(args.out / "metrics.json", metrics)
     sr = metrics["success_rate"]
     what = controller.name if args.controller == "policy" else f"{args.controller} / {args.actuation}"

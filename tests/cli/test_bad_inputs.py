@@ -97,6 +97,9 @@ CATALOG = [
     ("frequency", "table-text-khz", ["evaluate", "--actuation", "{IN}", "--out", "{OUT}"], table(freq_khz="five")),
     ("frequency", "compare-f0-shift", ["compare", "--f0-shift", "0.7", "--out", "{OUT}"], None),
     ("frequency", "sweep-step", ["sweep", "--noise-free", "--step-khz", "0", "--out", "{OUT}"], None),
+    ("frequency", "evaluate-freq-scale-0", ["evaluate", "--freq-scale", "0", "--out", "{OUT}"], None),
+    ("frequency", "evaluate-freq-scale-random", ["evaluate", "--controller", "random", "--freq-scale", "0.9",
+                                                 "--out", "{OUT}"], None),
     # ------------------------------------------------------------------ durations
     ("duration", "table-zero", ["evaluate", "--actuation", "{IN}", "--out", "{OUT}"], table(duration_s=0.0)),
     ("duration", "table-off-grid", ["evaluate", "--actuation", "{IN}", "--out", "{OUT}"], table(duration_s=0.15)),

@@ -1,0 +1,29 @@
+"""``favbot-rl evaluate --freq-scale S``: the table's frequencies (or a policy's) x S, recorded
+in ``metrics.json``; the bad values are in the bad-input catalog."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from favbot_rl.cli import main
+
+
+@pytest.mark.slow
+def test_table_is_driven_scaled_and_recorded(tmp_path):
+    out = tmp_path / "e"
+    assert main(["evaluate", "--controller", "oracle", "--actuation", "tuned", "--freq-scale", "0.9",
+                 "--set", "robot.f0_scale=0.9", "--episodes", "4", "--seed", "3", "--out", str(out)]) == 0
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["freq_scale"] == 0.9 and m["overrides"] == ["robot.f0_scale=0.9"]
+    assert m["actuation"]["search"]["freq_khz"] == 51 and m["actuation"]["left"]["freq_khz"] == 9   # 57, 10 x 0.9
+
+
+@pytest.mark.slow
+def test_policy_is_driven_scaled(tmp_path):
+    out = tmp_path / "p"
+    assert main(["evaluate", "--controller", "policy", "--policy", "ppo-freq-duration", "--freq-scale", "1.1",
+                 "--episodes", "2", "--out", str(out)]) == 0
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["freq_scale"] == 1.1 and m["controller"].endswith("x1.1")
