@@ -69,8 +69,7 @@ def markdown(rows: list[dict], meta: dict) -> str:
              "", f"Model `{meta['model']}`. Static scenario. The nominal policies ({', '.join(meta['policies'])}) "
              "x a probe scale f / 57 for f in " + ", ".join(map(str, PROBE_KHZ)) + " kHz, the probe advancing "
              "after N cycles without the star. Mean over the training seeds, Student-t 95 % CI across them; time "
-             "with failures counted at the 300 s limit. `told`: the scale given "
-             "(`experiments/adaptive.py --known-scale-only`).", "",
+             "with failures counted at the 300 s limit.", "",
              "| robot | N | success | mission time (s) | time with failures (s) |", "|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['robot']} | {r['n_blank']} | {_fmt(r['success'], 3)} | {_fmt(r['mission_time_s'], 1)} | "
@@ -91,9 +90,8 @@ def main(argv=None) -> int:
     if any(b < 1 for b in args.blank):
         ap.error(f"--blank values must be >= 1, got {args.blank}")
 
-    from favbot_rl.analysis.benchmark import TestSet, test_set_env
+    from favbot_rl.analysis.benchmark import TestSet, across_seeds, test_set_env
     from favbot_rl.analysis.evaluate import evaluate
-    from favbot_rl.analysis.stats import mean_ci, rate_ci
     from favbot_rl.analysis.tune_table import shortest_cap
     from favbot_rl.control.learned import policy_controller
     from favbot_rl.io import atomic_write_json, atomic_write_text
@@ -115,12 +113,7 @@ def main(argv=None) -> int:
             for ctrl, _ in loaded:        # one compile: every policy and N are traced params
                 c = first._replace(params=(ctrl.params,) + first.params[1:3] + (jnp.int32(n_blank),))
                 per.append(evaluate(c, "set1", args.episodes, args.seed, env.scenario, env, max_cycles=shortest_cap(env)))
-            mt = [m["mission_time_s"]["mean"] for m in per if m["mission_time_s"]["mean"] is not None]
-            stat = lambda d: {"mean": d["mean"], "ci95": list(d["ci95"])}   # noqa: E731
-            rows.append({"robot": robot, "n_blank": n_blank, "seeds": len(per),
-                         "success": stat(rate_ci([m["success_rate"]["mean"] for m in per])),
-                         "mission_time_s": stat(mean_ci(mt)),
-                         "time_with_failures_s": stat(mean_ci([m["time_with_failures_s"]["mean"] for m in per])),
+            rows.append({"robot": robot, "n_blank": n_blank, "seeds": len(per), **across_seeds(per),
                          "per_seed_success": [m["success_rate"]["mean"] for m in per]})
             print(f"{robot} N={n_blank}: success {rows[-1]['success']['mean']:.3f}, "
                   f"time with failures {rows[-1]['time_with_failures_s']['mean']:.1f} s", flush=True)

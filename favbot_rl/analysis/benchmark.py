@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Literal
 
 from favbot_rl.analysis import sensitivity
+from favbot_rl.analysis.stats import mean_ci, rate_ci
 from favbot_rl.config import CONFIG_ROOT, load, to_dict
 
 KINDS = ("random", "paper_table", "tuned_table", "sweep_table", "oracle", "learned")
@@ -237,11 +238,18 @@ def _stat(d: dict) -> dict:
     return {"mean": d["mean"], "ci95": list(d["ci95"])}
 
 
+def across_seeds(ms: list[dict]) -> dict:
+    """A learned kind's success, mission time and time with failures: the mean over its
+    policies' (training seeds') evaluation metrics, with a Student-t 95 % CI across them."""
+    mt = [m["mission_time_s"]["mean"] for m in ms if m["mission_time_s"]["mean"] is not None]
+    return {"success": _stat(rate_ci([m["success_rate"]["mean"] for m in ms])),
+            "mission_time_s": _stat(mean_ci(mt)),
+            "time_with_failures_s": _stat(mean_ci([m["time_with_failures_s"]["mean"] for m in ms]))}
+
+
 def leaderboard_rows(cfg: BenchmarkConfig, results: list[dict]) -> list[dict]:
     """``leaderboard.json`` rows (``ROW_KEYS``), in config order: controllers then learned
     kinds, each on every test set in order."""
-    from favbot_rl.analysis.stats import mean_ci, rate_ci
-
     test_sets, fixed, learned = expand(cfg)
     by = {}
     for r in results:
@@ -258,12 +266,8 @@ def leaderboard_rows(cfg: BenchmarkConfig, results: list[dict]) -> list[dict]:
         for ts in test_sets:
             rs = sorted(by[(k.name, ts.name)], key=lambda r: r["train_seed"])
             ms = [r["metrics"] for r in rs]
-            mt = [m["mission_time_s"]["mean"] for m in ms if m["mission_time_s"]["mean"] is not None]
             rows.append({"controller": k.name, "kind": "learned", "test_set": ts.name,
-                         "episodes": ms[0]["success_rate"]["n"],
-                         "success": _stat(rate_ci([m["success_rate"]["mean"] for m in ms])),
-                         "mission_time_s": _stat(mean_ci(mt)),
-                         "time_with_failures_s": _stat(mean_ci([m["time_with_failures_s"]["mean"] for m in ms])),
+                         "episodes": ms[0]["success_rate"]["n"], **across_seeds(ms),
                          "seeds": [r["train_seed"] for r in rs]})
     return rows
 
