@@ -4,7 +4,9 @@
     JAX_PLATFORMS=cpu python benchmarks/step_breakdown.py [--batch 1024] [--reps 20]
 
 Parts (each jitted and vmapped over the batch, random duration-mode actions, one device):
-the step; its ``transition`` (physics, success test, rewards); inside it the random draws,
+the step; its ``transition`` (physics, success test, rewards); ``transition_batch``, the
+batched transition that ``AutoReset`` (training) runs, with the success test only on the
+drives that came near their star; inside ``transition`` the random draws,
 ``dynamics.integrate`` (the drive's arcs, with the draws), ``integrate`` + ``first_hit`` (the
 swept-path success test) and ``model.twist_and_bounce`` (the frequency response); and
 ``observe`` (the camera frame). Parts overlap (integrate contains the twist), so the
@@ -52,12 +54,13 @@ def main(argv=None) -> int:
         return model.twist_and_bounce(freq, sim.robot, sim.derived, f0_jitter=sim.noise.f0, mu_jitter=sim.noise.mu)
 
     parts = {"step": (env.step, (state, act)), "transition": (env.transition, (sim, act)),
+             "transition_batch": (env.transition_batch, (sim, act)),
              "draws": (lambda s: env.draws(s), (sim,)), "integrate": (integ, (sim, act)),
              "integrate+first_hit": (hit, (sim, act)), "twist_and_bounce": (twist, (sim, act)),
              "observe": (env.observe, (sim,))}
     secs = {}
     for name, (f, a) in parts.items():
-        g = jax.jit(jax.vmap(f))
+        g = jax.jit(f if name == "transition_batch" else jax.vmap(f))   # batched already
         jax.block_until_ready(g(*a))
         best = float("inf")
         for _ in range(3):               # best of 3 blocks of reps: the least disturbed

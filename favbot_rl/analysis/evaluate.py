@@ -31,9 +31,9 @@ from favbot_rl.analysis.stats import mean_ci, wilson_ci
 from favbot_rl.config import CONFIG_ROOT, load, to_dict
 from favbot_rl.control.registry import make_controller
 from favbot_rl.control.table import Controller, modes_of_classes, table_actions, turn_reversals
+from favbot_rl.envs.batch import select_envs
 from favbot_rl.envs.config import EnvConfig, ScenarioConfig
 from favbot_rl.envs.core import FavbotEnv
-from favbot_rl.envs.wrappers import select_envs
 from favbot_rl.physics.dynamics import model_version
 
 SCENARIO_GROUP = "scenario"
@@ -100,6 +100,9 @@ def make_rollout(env: FavbotEnv, controller: Controller, episodes: int, max_cycl
     episodes (``env_params``: one ``EnvParams`` for every episode)."""
     n, t_max = episodes, max_cycles
     classify = controller.classify
+    # one env per episode, vmapped: the swept-path test on every drive. ``transition_batch``'s
+    # compaction (the training batches) saved ~8 % of a 1,000-episode Set 1 rollout here but cost
+    # ~3 s more compile time (11.0 -> 14.2 s), and an evaluation compiles for about one run
     step = jax.vmap(env.step)
 
     def frames_of(state):   # the camera frames, whatever the observation

@@ -17,6 +17,7 @@ from flax import struct
 from favbot_rl import camera
 from favbot_rl.actuation import ACTION_NVEC, decode_action
 from favbot_rl.config import ConfigError
+from favbot_rl.envs.batch import where_compacted
 from favbot_rl.envs.brax_base import Env, State
 from favbot_rl.envs.config import OBS_VECTOR_SIZE, EnvConfig
 from favbot_rl.envs.params import EnvParams, EnvStatic
@@ -31,6 +32,13 @@ def _pool_robot(entry: str):
     name, _, substrate = entry.partition(":")
     robot = load_robot(name)
     return robot.replace(name=f"{robot.name}:{substrate}", substrate=substrate) if substrate else robot
+
+
+def hit_caps(num_envs: int) -> tuple[int, ...]:
+    """Compacted batch sizes of ``FavbotEnv.transition_batch``'s swept-path test: 1/32, 1/8
+    and 1/4 of the envs (random actions bring about 1 % of the drives near the star, the
+    shipped ``ppo-freq-duration`` 18 %), none under 8 (not worth its compile)."""
+    return tuple(sorted({c for c in (num_envs // 32, num_envs // 8, num_envs // 4) if c >= 8} - {num_envs}))
 
 
 @struct.dataclass
@@ -49,6 +57,21 @@ class Sim:
     seed: jnp.ndarray           # () uint32 per-episode seed of the sensor noise
     key: jax.Array              # PRNG key of the episode
     params: EnvParams           # the env's numbers (kept across this env's episodes)
+
+
+class Drive(NamedTuple):
+    """One control cycle's drive before its success test (``FavbotEnv.drive``)."""
+    freq: jnp.ndarray           # () kHz
+    dur: jnp.ndarray            # () s commanded
+    invalid: jnp.ndarray        # () bool: the action was clipped
+    z_idle: jnp.ndarray         # () normal of the idle speed process
+    z_vis: jnp.ndarray          # () normal of the vision time
+    key: jax.Array              # the episode's key after this cycle
+    k_next: jax.Array           # the key handed to whoever resets the episode
+    star: jnp.ndarray           # (3,) the star this drive aims at
+    end: jnp.ndarray            # (3,) pose at the drive's end
+    noise: dynamics.NoiseState  # noise state at the drive's end
+    path: dynamics.Path         # the drive's arcs
 
 
 class Transition(NamedTuple):
@@ -214,6 +237,43 @@ class FavbotEnv(Env):
                                contacts=z[cut[1]:cut[2]].reshape(n, dynamics.N_CONTACT_NORMALS))
         return draws, z[cut[2]], z[cut[3]]
 
+    def drive(self, sim: Sim, action) -> Drive:
+        """The drive of one control cycle, before the success test (``transition``)."""
+        prm = sim.params
+        freq, dur, invalid = self.decode_action(action, prm)
+        draws, z_idle, z_vis = self.draws(sim)
+        key, k_next = jax.random.split(sim.key)
+        h, start = dynamics.drive_pieces(dur, self.static.substep_s, self.static.pieces)
+        end, ns, _, path = dynamics.integrate(sim.pose, sim.noise, freq, h, start, sim.robot,
+                                              sim.derived, draws)
+        return Drive(freq, dur, invalid, z_idle, z_vis, key, k_next, self.target(sim), end, ns, path)
+
+    def conclude(self, sim: Sim, d: Drive, hit) -> Transition:
+        """The control cycle of ``drive`` ``d``, given its ``dynamics.first_hit`` of the star."""
+        prm = sim.params
+        freq, dur = d.freq, d.dur
+        touched, t_hit, at_hit = hit
+        success = touched & (sim.time >= sim.move_times[-1])
+        pose = jnp.where(success | (touched & self.static.card), at_hit, d.end)   # the mission ends there
+        driven = jnp.where(success, t_hit, dur)
+        vision = jnp.where(success, 0.0, jnp.maximum(0.0, prm.vision_s + prm.vision_std_s * d.z_vis))
+        ns = dynamics.idle(d.noise, d.z_idle, vision, sim.robot)
+        used = energy.add_cycle_energy(sim.energy, freq, driven, vision, sim.robot)
+        new = sim.replace(pose=pose, noise=ns, time=sim.time + driven + vision, energy=used,
+                          steps=sim.steps + 1, key=d.key)
+        tgt = self.target(new)  # progress is measured to the star as it stands now
+        before = jnp.linalg.norm(sim.pose[:2] - tgt[:2])
+        after = jnp.linalg.norm(pose[:2] - tgt[:2])
+        r_prog = prm.reward_progress * (before - after)
+        r_time = -prm.reward_time * (driven + vision)
+        r_succ = prm.reward_success * success
+        truncated = ((new.time >= prm.max_time_s) | (used >= sim.robot.power.battery_j)) & ~success
+        metrics = self.metrics_of(new, freq_khz=freq, duration_s=dur, invalid_action=d.invalid,
+                                  success=success, touched=touched,
+                                  **{"reward/progress": r_prog, "reward/time": r_time,
+                                     "reward/success": r_succ})
+        return Transition(new, metrics, r_prog + r_time + r_succ, success, truncated, d.k_next)
+
     def transition(self, sim: Sim, action) -> Transition:
         """Physics of one control cycle: drive, then the vision pipeline runs.
 
@@ -222,35 +282,25 @@ class FavbotEnv(Env):
         an upright card stops it there, a floor star is driven over; the mission ends at
         that moment. A moving star counts once it is at its last placement.
         """
-        prm = sim.params
-        freq, dur, invalid = self.decode_action(action, prm)
-        draws, z_idle, z_vis = self.draws(sim)
-        key, k_next = jax.random.split(sim.key)
-        h, start = dynamics.drive_pieces(dur, self.static.substep_s, self.static.pieces)
-        star = self.target(sim)                       # the star this drive aims at
-        end, ns, _, path = dynamics.integrate(sim.pose, sim.noise, freq, h, start, sim.robot,
-                                              sim.derived, draws)
-        touched, t_hit, at_hit = dynamics.first_hit(path, star, prm.success_radius_cm)
-        success = touched & (sim.time >= sim.move_times[-1])
-        pose = jnp.where(success | (touched & self.static.card), at_hit, end)   # the mission ends there
-        driven = jnp.where(success, t_hit, dur)
-        vision = jnp.where(success, 0.0, jnp.maximum(0.0, prm.vision_s + prm.vision_std_s * z_vis))
-        ns = dynamics.idle(ns, z_idle, vision, sim.robot)
-        used = energy.add_cycle_energy(sim.energy, freq, driven, vision, sim.robot)
-        new = sim.replace(pose=pose, noise=ns, time=sim.time + driven + vision, energy=used,
-                          steps=sim.steps + 1, key=key)
-        tgt = self.target(new)  # progress is measured to the star as it stands now
-        before = jnp.linalg.norm(sim.pose[:2] - tgt[:2])
-        after = jnp.linalg.norm(pose[:2] - tgt[:2])
-        r_prog = prm.reward_progress * (before - after)
-        r_time = -prm.reward_time * (driven + vision)
-        r_succ = prm.reward_success * success
-        truncated = ((new.time >= prm.max_time_s) | (used >= sim.robot.power.battery_j)) & ~success
-        metrics = self.metrics_of(new, freq_khz=freq, duration_s=dur, invalid_action=invalid,
-                                  success=success, touched=touched,
-                                  **{"reward/progress": r_prog, "reward/time": r_time,
-                                     "reward/success": r_succ})
-        return Transition(new, metrics, r_prog + r_time + r_succ, success, truncated, k_next)
+        d = self.drive(sim, action)
+        return self.conclude(sim, d, dynamics.first_hit(d.path, d.star, sim.params.success_radius_cm))
+
+    def transition_batch(self, sims: Sim, actions, live=None, caps: tuple[int, ...] | None = None) -> Transition:
+        """``vmap(transition)`` over a batch of envs (leading axis), with the swept-path test
+        run only on the drives that came near their star (``dynamics.may_hit``; and, with
+        ``live`` (n,) bool, only on live envs: the others' cycles report no hit), compacted
+        into ``caps`` (default ``hit_caps``; ``batch.where_compacted``). The same
+        transitions as ``vmap(transition)`` (float32 rounding aside; tested). The test's
+        arccos and atan2s were about a third of a step's time (``benchmarks/throughput.py``)."""
+        d = jax.vmap(self.drive)(sims, actions)
+        radius = sims.params.success_radius_cm
+        near = jax.vmap(dynamics.may_hit)(d.path, d.star, radius)
+        near = near if live is None else near & live
+        n = near.shape[0]
+        none = (jnp.zeros((n,), bool), jnp.zeros((n,), d.end.dtype), d.end)
+        hit = where_compacted(near, dynamics.first_hit, (d.path, d.star, radius), none,
+                              hit_caps(n) if caps is None else caps)
+        return jax.vmap(self.conclude)(sims, d, hit)
 
     # ----------------------------------------------------------------- brax API
     def reset(self, rng: jax.Array, params: EnvParams | None = None) -> State:

@@ -4,14 +4,12 @@ brax's ``AutoResetWrapper`` restarts every sub-env from one cached first state f
 here a finished episode restarts from a *fresh* scenario drawn with its own key, and the
 camera renders once per step (the reset is selected before the frame is drawn).
 
-Only the finished envs pay for the fresh scenario: their indices are compacted into a
-small fixed-size batch (``reset_caps``: 1/32 and 1/8 of the envs), the scenario is drawn
-for those and scattered back; a step with more finished envs than the largest capacity
-(e.g. the first, synchronised, time-outs) draws for every env and selects, as a plain
-``where(done, fresh, sim)`` would. The branch is a ``lax.switch`` on the number of
-finished envs, so a step with none draws nothing. Every path gives env i the scenario of
-its own key, so rollouts are the same whatever path a step takes (tested: integers and
-keys bitwise, floats to float32 rounding, as XLA may vectorise a batch of 1 and of N apart).
+Only the finished envs pay for the fresh scenario (``batch.where_compacted``, with
+``reset_caps``: 1/32 and 1/8 of the envs), and only the drives that came near their star
+for the swept-path success test (``FavbotEnv.transition_batch``). Every path gives env i
+the scenario of its own key and the test of its own drive, so rollouts are the same
+whatever path a step takes (tested: integers and keys bitwise, floats to float32 rounding,
+as XLA may vectorise a batch of 1 and of N apart).
 """
 
 from __future__ import annotations
@@ -19,16 +17,10 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 
+from favbot_rl.envs.batch import default_caps, where_compacted
 from favbot_rl.envs.brax_base import State, Wrapper
 from favbot_rl.envs.core import FavbotEnv
 from favbot_rl.envs.params import EnvParams
-
-
-def select_envs(pred, a, b):
-    """Per-env ``where(pred, a, b)`` over two batched pytrees (pred: (n,), the leading axis)."""
-    def one(x, y):
-        return jnp.where(pred.reshape(pred.shape + (1,) * (x.ndim - 1)), x, y)
-    return jax.tree_util.tree_map(one, a, b)
 
 
 def batch_params(params: EnvParams, num_envs: int) -> EnvParams:
@@ -36,9 +28,8 @@ def batch_params(params: EnvParams, num_envs: int) -> EnvParams:
     return jax.tree_util.tree_map(lambda x: jnp.broadcast_to(x, (num_envs,) + jnp.shape(x)), params)
 
 
-def default_reset_caps(num_envs: int) -> tuple[int, ...]:
-    """Compacted reset batch sizes tried in turn (then all envs): 1/32 and 1/8 of them."""
-    return tuple(sorted({max(1, num_envs // 32), max(1, num_envs // 8)} - {num_envs}))
+#: compacted fresh-scenario batch sizes tried in turn (then all envs): 1/32 and 1/8 of them
+default_reset_caps = default_caps
 
 
 class AutoReset(Wrapper):
@@ -75,30 +66,11 @@ class AutoReset(Wrapper):
     def fresh_sims(self, done, keys, sim):
         """``sim`` with every done env replaced by ``reset_sim`` of its key and its own
         params (batched)."""
-        reset = jax.vmap(self.env.reset_sim)
-        params = sim.params
-        n = done.shape[0]
-        caps = [c for c in self.reset_caps if 0 < c < n]
-
-        def compact(cap):
-            def branch(sim):
-                idx = jnp.nonzero(done, size=cap, fill_value=n)[0]  # n: a dropped slot
-                take = jnp.minimum(idx, n - 1)
-                fresh = reset(keys[take], jax.tree_util.tree_map(lambda x: x[take], params))
-                return jax.tree_util.tree_map(lambda x, y: x.at[idx].set(y, mode="drop"), sim, fresh)
-            return branch
-
-        def everyone(sim):
-            return select_envs(done, reset(keys, params), sim)
-
-        branches = [lambda sim: sim] + [compact(c) for c in caps] + [everyone]
-        count = jnp.sum(done.astype(jnp.int32))
-        which = sum(((count > c).astype(jnp.int32) for c in caps), (count > 0).astype(jnp.int32))
-        return jax.lax.switch(which, branches, sim)
+        return where_compacted(done, self.env.reset_sim, (keys, sim.params), sim, self.reset_caps)
 
     def step(self, state: State, action) -> State:
         env = self.env
-        tr = jax.vmap(env.transition)(state.pipeline_state, action)
+        tr = env.transition_batch(state.pipeline_state, action)
         sim, reward = tr.sim, tr.reward
         done = tr.terminated | tr.truncated
         info0 = state.info

@@ -326,6 +326,22 @@ def _arc_entry(start, w, omega, g, point, radius):
     return hit, jnp.clip(u, 0.0, g)
 
 
+def may_hit(path: Path, point, radius):
+    """Whether ``first_hit(path, point, radius)`` can report a hit: a conservative screen, a
+    few multiplies per arc against ``first_hit``'s arccos, two atan2 and two passes.
+
+    On arc ``i`` the robot stays within ``(|v_i| + |drift_i|) * length_i`` of the arc's start
+    (a chord is no longer than its arc; ``first_hit``'s drift correction moves the point by
+    at most ``|drift_i| * length_i``), so a hit needs ``|start_i - point| <= radius +
+    (|v_i| + |drift_i|) * length_i``. The margin (1e-3 relative, 1e-3 cm) covers float32
+    rounding: where this is False, ``first_hit`` returns no hit (tested on random drives)."""
+    q = path.start[:, :2] - jnp.asarray(point)[:2]
+    v = jnp.sqrt(path.twist[:, 0] ** 2 + path.twist[:, 1] ** 2) \
+        + jnp.sqrt(path.drift[:, 0] ** 2 + path.drift[:, 1] ** 2)
+    reach = (radius + v * path.length) * 1.001 + 1e-3
+    return jnp.any((path.length > 0.0) & (q[:, 0] ** 2 + q[:, 1] ** 2 <= reach ** 2))
+
+
 def first_hit(path: Path, point, radius):
     """Where a drive first came within ``radius`` of ``point`` (x, y): ``(hit, t, pose)`` with
     ``t`` the physical time from the drive's start and ``pose`` the robot's pose there."""

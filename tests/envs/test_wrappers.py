@@ -1,10 +1,15 @@
-"""AutoReset: the compacted fresh-scenario paths give the same rollouts as drawing for all."""
+"""AutoReset: the compacted fresh-scenario paths give the same rollouts as drawing for all;
+the batched transition's compacted success test gives the same transitions as testing all."""
+
+import dataclasses
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
 
+from favbot_rl import camera
+from favbot_rl import config as cfgio
 from favbot_rl.envs.config import EnvConfig
 from favbot_rl.envs.core import FavbotEnv
 from favbot_rl.envs.wrappers import AutoReset, default_reset_caps
@@ -66,3 +71,50 @@ def test_finished_envs_get_fresh_scenarios_and_others_keep_theirs():
         np.testing.assert_array_equal(after[~done], before[~done])
         assert np.all(np.any(after[done] != before[done], axis=(1, 2)))
         assert np.all(np.asarray(state.pipeline_state.steps)[done] == 0)
+
+
+def _leaves_match(a, b):
+    for x, y in zip(jax.tree_util.tree_leaves(a), jax.tree_util.tree_leaves(b)):
+        x, y = np.asarray(x), np.asarray(y)
+        if np.issubdtype(x.dtype, np.floating):
+            np.testing.assert_allclose(x, y, rtol=1e-5, atol=1e-5)
+        else:
+            np.testing.assert_array_equal(x, y)
+
+
+@pytest.mark.parametrize("mode", ["upright", "floor"])
+def test_transition_batch_is_vmapped_transition(mode, tmp_path):
+    """The batched transition tests only the drives that came near their star, on every
+    path of its switch (no drive near, a few compacted, more than the caps hold), and gives
+    ``vmap(transition)``'s transitions: the same hits, times and poses (a card stops the
+    robot, a floor star is driven over)."""
+    cfgio.save(dataclasses.replace(camera.load_camera("default"), mode=mode), tmp_path / "cam.yaml")
+    env = FavbotEnv(EnvConfig(action_mode="duration", camera=str(tmp_path / "cam.yaml")))
+    n = 32
+    sims = jax.jit(jax.vmap(env.reset_sim))(jax.random.split(jax.random.PRNGKey(4), n))
+    rng = np.random.default_rng(4)
+    pose = np.asarray(sims.pose)
+    ahead = np.stack([np.cos(pose[:, 2]), np.sin(pose[:, 2])], -1)
+    # 5 kHz (the straightest drive, ~17 cm) for 5 s toward a star 2-15 cm ahead of each robot
+    act = jnp.asarray(np.stack([np.full(n, 4), np.full(n, 49)], -1), jnp.int32)
+    full = jax.jit(jax.vmap(env.transition))
+    batched = {caps: jax.jit(lambda s, a, caps=caps: env.transition_batch(s, a, caps=caps))
+               for caps in ((), (4,), (2, 8), None)}
+    live_only = jax.jit(lambda s, a, live: env.transition_batch(s, a, live=live))
+    for near_count in (0, 3, n):
+        dist = np.where(np.arange(n) < near_count, rng.uniform(2.0, 15.0, n), 400.0)
+        xy = pose[:, :2] + dist[:, None] * ahead
+        tgt = np.concatenate([xy, np.asarray(sims.targets)[:, 0, 2:]], -1)
+        s = sims.replace(targets=jnp.broadcast_to(jnp.asarray(tgt, jnp.float32)[:, None], sims.targets.shape))
+        want = full(s, act)
+        if near_count:
+            assert int(np.asarray(want.metrics["touched"]).sum()) >= min(near_count, 2)
+        else:
+            assert not np.asarray(want.metrics["touched"]).any()
+        for run in batched.values():
+            _leaves_match(want, run(s, act))
+        # envs that are not live report no hit, whatever their drive
+        got = live_only(s, act, jnp.asarray(np.arange(n) % 2 == 0))
+        touched = np.asarray(got.metrics["touched"]) > 0
+        assert not touched[1::2].any()
+        np.testing.assert_array_equal(touched[::2], np.asarray(want.metrics["touched"])[::2] > 0)

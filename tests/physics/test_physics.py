@@ -186,6 +186,39 @@ def test_first_hit_on_arcs_matches_dense_sampling():
                 4.0 if u0 > 0 else np.linalg.norm(np.asarray(start[trial, :2] - star[trial])), abs=0.02)
 
 
+def test_may_hit_screens_conservatively(params):
+    """``may_hit`` is False only where ``first_hit`` finds no hit: real drives of a perturbed
+    robot (frequencies 1-100 kHz, 0.1-5 s, 16 kick slots, the drift of a tilted floor),
+    stars placed near their end poses and near random points along them, and far away."""
+    p = params
+    rng = np.random.default_rng(3)
+    n = 3000
+    keys = jax.random.split(jax.random.PRNGKey(3), n)
+    freq = jnp.asarray(rng.integers(1, 101, n), jnp.float32)
+    dur = jnp.asarray(rng.uniform(0.1, 5.0, n), jnp.float32)
+
+    def drive(key, f, t):
+        k_robot, k_noise, k_drive = jax.random.split(key, 3)
+        robot = dynamics.perturb(k_robot, p, scale=3.0)
+        _, _, path = dynamics.actuate(k_drive, jnp.zeros(3), dynamics.init_noise(k_noise, robot), f, t, robot,
+                                      kicks=16)
+        return path
+
+    paths = jax.jit(jax.vmap(drive))(keys, freq, dur)
+    ends = np.asarray(paths.start[:, -1, :2])
+    where = rng.choice(3, n)                                 # near the end, near an arc start, far
+    arc = np.asarray(paths.start[np.arange(n), rng.integers(0, paths.start.shape[1], n), :2])
+    star = np.where((where == 0)[:, None], ends, np.where((where == 1)[:, None], arc, 0.0))
+    star = star + rng.uniform(-9.0, 9.0, (n, 2)) + (where == 2)[:, None] * 150.0
+    radius = jnp.asarray(rng.uniform(1.0, 6.0, n), jnp.float32)
+    star = jnp.asarray(star, jnp.float32)
+    hit = np.asarray(jax.jit(jax.vmap(dynamics.first_hit))(paths, star, radius)[0])
+    near = np.asarray(jax.jit(jax.vmap(dynamics.may_hit))(paths, star, radius))
+    assert not np.any(hit & ~near), np.flatnonzero(hit & ~near)
+    assert hit.sum() > 300 and (~near).sum() > 1000, (hit.sum(), (~near).sum())
+    assert not near[where == 2].any()                         # 200 cm away: screened out
+
+
 def test_se2_step_is_exact_arc():
     """Constant twist: the robot moves on a circle of radius v / omega."""
     tw = jnp.array([2.0, 0.0, 0.5])

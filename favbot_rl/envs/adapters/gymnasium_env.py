@@ -30,10 +30,11 @@ from favbot_rl.envs.adapters.spaces import (  # noqa: F401
     observation_space,
     resolve_config,
 )
+from favbot_rl.envs.batch import select_envs
 from favbot_rl.envs.config import EnvConfig
 from favbot_rl.envs.core import FavbotEnv
 from favbot_rl.envs.scenario import Generator
-from favbot_rl.envs.wrappers import AutoReset, select_envs
+from favbot_rl.envs.wrappers import AutoReset
 
 #: One env step is one ~4.6-s control cycle; videos play it at this rate.
 RENDER_FPS = 4
@@ -118,7 +119,7 @@ class BatchKernels:
 
         def next_step(carry, actions):
             sims, hold = carry
-            tr = jax.vmap(env.transition)(sims, actions)
+            tr = env.transition_batch(sims, actions, live=~hold)
             # an env done at the previous call restarts now, from the key its finished
             # episode hands on, through the same fresh-scenario reset as ``AutoReset``;
             # its transition above is discarded (action ignored, reward 0, not done)
