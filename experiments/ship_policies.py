@@ -1,7 +1,7 @@
 """Train, select and ship the learned policies (``favbot_rl/data/policies/``).
 
     JAX_PLATFORMS=cpu python experiments/ship_policies.py [--kinds ppo-freq ppo-freq-duration
-        ppo-adaptive ppo-randomised-duration ppo-wide-duration ppo-sb3]
+        ppo-gru-duration ppo-adaptive ppo-randomised-duration ppo-wide-duration ppo-sb3]
         [--seeds 0 1 2] [--runs runs/ship] [--last 5]
 
 For each kind and training seed: ``favbot-rl train`` with the kind's config (``KINDS``);
@@ -39,6 +39,10 @@ KINDS = {
                  "static scenario; greedy", "static_freq_fast", ["--timesteps", "1638400"]),
     "ppo-freq-duration": ("PPO, frequency + duration heads (favbot/FAVbotDuration-v0), trained on the "
                           "static scenario; greedy", "static_duration_fast", []),
+    "ppo-gru-duration": ("Recurrent PPO (GRU 64 reading the previous action), frequency + duration heads "
+                         "(favbot/FAVbotDuration-v0), trained on the static scenario of the nominal robot "
+                         "(configs/train/static_duration_gru.yaml): ppo-freq-duration with memory; greedy",
+                         "static_duration_gru", []),
     "ppo-wide-duration": ("PPO, frequency + duration heads, trained on the benchmark's training task "
                           "favbot/Bench-Train-v0 (the star at any bearing, 20-90 cm: static, far, other side "
                           "and in view; configs/train/wide_duration.yaml); greedy", "wide_duration", []),

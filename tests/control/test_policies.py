@@ -86,7 +86,7 @@ def test_policies_lists_one_per_line_name_first(capsys):
 
 
 @pytest.mark.parametrize("name", ["static_duration", "static_freq", "static_duration_fast",
-                                  "static_freq_fast"])
+                                  "static_freq_fast", "static_duration_gru"])
 def test_static_training_configs_train_on_the_comparisons_scenario(name):
     from favbot_rl.agents.config import load_ppo_config, resolve_env_config
     from favbot_rl.analysis.evaluate import load_scenario
@@ -141,3 +141,26 @@ def test_wide_training_config_is_the_benchmark_training_task():
     same = dict(env_id=cfg.env_id, scenario=None, reward_time=None, total_timesteps=cfg.total_timesteps)
     assert static.replace(**same) == cfg.replace(**same)
     assert cfg.total_timesteps > static.total_timesteps
+
+
+def test_every_shipped_policy_names_the_model_it_runs_on():
+    """Each shipped policy's ``info.json`` records the model its held-out evaluation ran on;
+    it must be today's model of the robots its env draws from (a model change that moves
+    results must retrain, or at least re-evaluate, what is shipped)."""
+    from favbot_rl.control.learned import POLICY_ROOT
+    from favbot_rl.envs.core import FavbotEnv
+    from favbot_rl.physics.dynamics import model_version
+
+    names = shipped_policies()
+    assert {"ppo-freq-duration", "ppo-gru-duration"} <= set(names)
+    for name in names:
+        info = json.loads((POLICY_ROOT / name / "info.json").read_text())
+        env = FavbotEnv(load_policy(name).env_cfg)
+        assert info["model"] == model_version(*env.robot_cfgs), name
+
+
+def test_the_memory_kind_is_recurrent_and_reads_its_previous_action():
+    for name in ("ppo-gru-duration", "ppo-gru-duration-seed1", "ppo-gru-duration-seed2"):
+        pol = load_policy(name)
+        assert pol.cfg.recurrent and pol.cfg.gru_prev_action and pol.cfg.gru_size == 64, name
+        assert pol.env_cfg.action_mode == "duration", name
