@@ -29,6 +29,16 @@ def _rollout(env, caps, steps=14, seed=0):
     return states, counts
 
 
+def _leaves_match(a, b):
+    """Integers, keys and flags equal bitwise, floats to float32 rounding."""
+    for x, y in zip(jax.tree_util.tree_leaves(a), jax.tree_util.tree_leaves(b)):
+        x, y = np.asarray(x), np.asarray(y)
+        if np.issubdtype(x.dtype, np.floating):
+            np.testing.assert_allclose(x, y, rtol=1e-5, atol=1e-5)
+        else:
+            np.testing.assert_array_equal(x, y)
+
+
 def test_default_caps():
     assert default_reset_caps(4096) == (128, 512)
     assert default_reset_caps(16) == (1, 2)
@@ -50,12 +60,7 @@ def test_compacted_resets_match_drawing_for_every_env():
         other, other_counts = _rollout(env, caps=caps)
         assert other_counts == counts
         for a, b in zip(full, other):
-            for x, y in zip(jax.tree_util.tree_leaves(a), jax.tree_util.tree_leaves(b)):
-                x, y = np.asarray(x), np.asarray(y)
-                if np.issubdtype(x.dtype, np.floating):
-                    np.testing.assert_allclose(x, y, rtol=1e-5, atol=1e-5)
-                else:
-                    np.testing.assert_array_equal(x, y)
+            _leaves_match(a, b)
 
 
 def test_finished_envs_get_fresh_scenarios_and_others_keep_theirs():
@@ -72,14 +77,6 @@ def test_finished_envs_get_fresh_scenarios_and_others_keep_theirs():
         assert np.all(np.any(after[done] != before[done], axis=(1, 2)))
         assert np.all(np.asarray(state.pipeline_state.steps)[done] == 0)
 
-
-def _leaves_match(a, b):
-    for x, y in zip(jax.tree_util.tree_leaves(a), jax.tree_util.tree_leaves(b)):
-        x, y = np.asarray(x), np.asarray(y)
-        if np.issubdtype(x.dtype, np.floating):
-            np.testing.assert_allclose(x, y, rtol=1e-5, atol=1e-5)
-        else:
-            np.testing.assert_array_equal(x, y)
 
 
 @pytest.mark.parametrize("mode", ["upright", "floor"])
