@@ -12,8 +12,10 @@ import numpy as np
 import pytest
 
 from favbot_rl import cli
-from favbot_rl.control.learned import export_policy, greedy_env_action, load_policy, shipped_policies
+from favbot_rl.control.learned import POLICY_ROOT, export_policy, greedy_env_action, load_policy, shipped_policies
 from favbot_rl.envs.config import EnvConfig
+from favbot_rl.envs.core import FavbotEnv
+from favbot_rl.physics.dynamics import model_version
 
 
 class FakeNet:
@@ -147,10 +149,6 @@ def test_every_shipped_policy_names_the_model_it_runs_on():
     """Each shipped policy's ``info.json`` records the model its held-out evaluation ran on;
     it must be today's model of the robots its env draws from (a model change that moves
     results must retrain, or at least re-evaluate, what is shipped)."""
-    from favbot_rl.control.learned import POLICY_ROOT
-    from favbot_rl.envs.core import FavbotEnv
-    from favbot_rl.physics.dynamics import model_version
-
     names = shipped_policies()
     assert {"ppo-freq-duration", "ppo-gru-duration"} <= set(names)
     for name in names:
