@@ -2,6 +2,7 @@
 
     JAX_PLATFORMS=cpu python experiments/fit_nominal_robot.py [--out favbot_rl/configs/robot/favbot.yaml]
         [--targets CSV] [--starts 8] [--steps 2500] [--seed 0] [--name favbot] [--warm ROBOT]
+        [--spec default|tolerant] [--fine-tune]
 
 The whole chain, scripted:
 
@@ -25,7 +26,10 @@ The whole chain, scripted:
 
 ``--warm ROBOT`` starts from a fitted robot instead of the plan (the ensemble's fits, and a
 further stage of a fit: the shipped nominal robot is the last of a chain of warm-started
-stages, see its report).
+stages, see its report). ``--fine-tune`` makes such a stage a fine-tune (the dead zone sharp
+from the first step, every term at full weight, smaller steps); ``--spec`` picks the stage's
+loss (``SPECS``: ``tolerant`` weighs the tail of the tolerance robots). The report records
+the stage.
 """
 
 from __future__ import annotations
@@ -71,6 +75,22 @@ PLAN = (
 TOLERANCES = ("length_rel_sigma", "diameter_rel_sigma", "bristle_tilt_sigma_deg", "com_sigma_mm")
 #: the check's seeds and trials
 CHECK_SEEDS, CHECK_TRIALS = tuple(range(10)), 16
+#: the loss of a stage (``--spec``). ``default`` is ``PaperFit()``. The others aim at issue 12's
+#: two checks the shipped robot misses, 99 % of 1,000 tolerance robots within 1.25 x the paper's
+#: maxima and every feature on 10 of 10 sweep seeds, as three fine-tune stages in turn:
+#: ``tolerant``, 64 tolerance robots per evaluation capped at 1.1 x and weighted 50x, 5 kHz
+#: straighter than every other 1-12 kHz row by 2 sampling errors; ``tail``, the same with the
+#: robots and trials redrawn at every step (a fixed 64 is met by overfitting them); ``tail-facts``,
+#: that with the facts weighted up (the sweep-mean facts 3x, the 9 / 11 kHz signs 2x, Set 2's
+#: turns by 2 sampling errors, motion and stillness on every trial)
+_TOLERANT = dict(n_perturb=64, perturbed_cap=1.1, caps_perturbed_weight=50.0, straight_sigmas=2.0)
+SPECS = {
+    "default": fit_robot.PaperFit(),
+    "tolerant": fit_robot.PaperFit(**_TOLERANT),
+    "tail": fit_robot.PaperFit(**_TOLERANT, resample=True),
+    "tail-facts": fit_robot.PaperFit(**_TOLERANT, resample=True, set2_sigmas=2.0, trial_bands_weight=1.0,
+                                     noisy_facts_weight=3.0, turns_weight=0.6),
+}
 
 
 def beam_khz(bristle: BristleConfig, boundary: str, order: int, wave_speed: float) -> float:
@@ -129,17 +149,24 @@ def relabel(cfg: RobotConfig) -> RobotConfig:
 
 
 def fit(start: RobotConfig, targets, *, starts: int, steps: int, seed: int, spec=fit_robot.PaperFit(),
-        init_noise=None) -> tuple[RobotConfig, dict]:
+        init_noise=None, fine_tune: bool = False) -> tuple[RobotConfig, dict]:
+    """Fit ``start`` to ``targets`` under ``spec``. ``fine_tune``: a stage from a fitted robot
+    (the dead zone sharp from the first step, every term at full weight, Adam at 0.003, the
+    starts jittered 3x less) instead of from the plan (sharpening from 0.3, terms ramped in)."""
     base = start.params()
     v0 = calibrate._to_vars(base, spec.q_range)
+    jitter = 0.3 if fine_tune else 1.0
     if init_noise is None:   # the starts explore near the start: the loss is rugged (sharp modes, hinges)
         k = base.num_modes
-        init_noise = calibrate.FitVars(jnp.full(k, 0.01), jnp.full(k, 0.3), jnp.full(k, 0.1), jnp.full(k, 0.1),
-                                       jnp.full(k, 0.1), jnp.full((k, 3), 0.1), jnp.float32(0.02))
+        init_noise = calibrate.FitVars(*(jitter * x for x in (
+            jnp.full(k, 0.01), jnp.full(k, 0.3), jnp.full(k, 0.1), jnp.full(k, 0.1),
+            jnp.full(k, 0.1), jnp.full((k, 3), 0.1), jnp.float32(0.02))))
     loss = fit_robot.make_loss(targets, base, spec, seed=seed)
-    finals, losses = calibrate.optimise(loss, v0, starts=starts, steps=steps, lr=0.01, seed=seed,
-                                        init_noise=init_noise, soft_hi=0.3, soft_lo=float(start.softness),
-                                        polish_steps=300, report_every=250)
+    soft = float(start.softness)
+    finals, losses = calibrate.optimise(loss, v0, starts=starts, steps=steps, lr=0.003 if fine_tune else 0.01,
+                                        seed=seed, init_noise=init_noise, soft_hi=soft if fine_tune else 0.3,
+                                        soft_lo=soft, polish_steps=0 if spec.resample else 300,
+                                        report_every=250, ramp=not fine_tune, pass_step=spec.resample)
     best = int(jnp.argmin(losses))
     vbest = jax.tree_util.tree_map(lambda a: a[best], finals)
     fitted = calibrate.to_config(start, calibrate._to_params(vbest, base, float(start.softness), spec.q_range))
@@ -157,15 +184,23 @@ def main(argv=None) -> dict:
     ap.add_argument("--starts", type=int, default=8)
     ap.add_argument("--steps", type=int, default=2500)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--spec", default="default", choices=list(SPECS), help="the stage's loss (SPECS)")
+    ap.add_argument("--fine-tune", action="store_true",
+                    help="a stage from the --warm robot: sharp dead zone, full weights, small steps")
     ap.add_argument("--check-seeds", type=int, default=len(CHECK_SEEDS))
     ap.add_argument("--check-trials", type=int, default=CHECK_TRIALS)
     args = ap.parse_args(argv)
+    if args.fine_tune and not args.warm:
+        ap.error("--fine-tune needs --warm ROBOT (a fitted robot to start from)")
     t0 = time.perf_counter()
     start = prepare_start(load_robot(args.warm).replace(name=args.name) if args.warm else plan_robot(args.name))
     targets = calibrate.read_sweep_csv(args.targets)
-    fitted, report = fit(start, targets, starts=args.starts, steps=args.steps, seed=args.seed)
+    fitted, report = fit(start, targets, starts=args.starts, steps=args.steps, seed=args.seed,
+                         spec=SPECS[args.spec], fine_tune=args.fine_tune)
     fitted = relabel(fitted)
     report["fit_s"] = time.perf_counter() - t0
+    report["stage"] = {"warm": args.warm, "spec": args.spec, "fine_tune": args.fine_tune, "starts": args.starts,
+                       "steps": args.steps, "seed": args.seed}
     report["check"] = check(fitted, seeds=range(args.check_seeds), trials=args.check_trials)
     report["targets"] = str(args.targets)
     report["q"] = [m.q for m in fitted.modes]

@@ -1,7 +1,7 @@
 """How the paper's features hold across robots drawn from the manufacturing tolerances.
 
     JAX_PLATFORMS=cpu python experiments/tolerances.py [--robots 1000] [--trials 8] [--seed 0]
-        [--robot favbot] [--out experiments/results/robot/tolerances.json]
+        [--robot favbot] [--out experiments/results/robot/tolerances.json] [--caps-only]
 
 Each robot is one draw of ``dynamics.perturb`` at the training randomisation (the robot's
 ``noise`` sigmas x 1: bristle lengths and diameters 0.5 %, bristle tilt 1 deg, centre of mass
@@ -10,7 +10,9 @@ Each robot is one draw of ``dynamics.perturb`` at the training randomisation (th
 drive vary) and the paper's features on it (``favbot_rl.analysis.paper``); and its noise-free
 response on a 0.01 kHz grid (the maxima between the commanded frequencies). Writes the
 fraction of robots where each feature holds, and where the continuous maxima stay within
-1.25 x the paper's (6.9 cm/s, 0.19 rad/s), to JSON and a markdown table.
+1.25 x the paper's (6.9 cm/s, 0.19 rad/s), to JSON and a markdown table. ``--caps-only``
+skips the sweeps (the continuous maxima alone, ~30 s instead of ~5 min: a fit stage's check);
+it writes JSON only, by default ``results/robot/<robot>.caps-seed<seed>.json``.
 """
 
 from __future__ import annotations
@@ -49,10 +51,14 @@ def main(argv=None) -> dict:
     ap.add_argument("--robots", type=int, default=1000)
     ap.add_argument("--trials", type=int, default=8)
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "results" / "robot" / "tolerances.json"))
+    ap.add_argument("--out", default=None, help="default results/robot/tolerances.json")
+    ap.add_argument("--caps-only", action="store_true", help="the continuous maxima only, no sweeps")
     args = ap.parse_args(argv)
+    results = Path(__file__).resolve().parent / "results" / "robot"
     t0 = time.perf_counter()
     cfg = load_robot(args.robot)
+    if args.out is None:
+        args.out = str(results / (f"{cfg.name}.caps-seed{args.seed}.json" if args.caps_only else "tolerances.json"))
     nominal = cfg.params()
     keys = jax.random.split(jax.random.PRNGKey(args.seed), args.robots)
     robots = jax.jit(jax.vmap(lambda k: dynamics.perturb(k, nominal)))(keys)
@@ -64,16 +70,26 @@ def main(argv=None) -> dict:
     for i in range(0, args.robots, CHUNK):
         sl = jax.tree_util.tree_map(lambda x: x[i:i + CHUNK], robots)
         sweep_keys = jax.random.split(jax.random.PRNGKey(args.seed + 1 + i), len(keys[i:i + CHUNK]))
-        metrics = np.asarray(batched(sweep_keys, sl), np.float64)
-        holds += [paper.sweep_features(records_of(m)) for m in metrics]
+        if not args.caps_only:
+            metrics = np.asarray(batched(sweep_keys, sl), np.float64)
+            holds += [paper.sweep_features(records_of(m)) for m in metrics]
         vm, wm = (np.asarray(x) for x in maxima(sl))
         v_max += vm.tolist()
         w_max += wm.tolist()
         print(f"{min(i + CHUNK, args.robots)} robots, {time.perf_counter() - t0:.0f} s", flush=True)
     v_max, w_max = np.array(v_max), np.array(w_max)
+    within = (v_max <= BOUND * paper.V_MAX_CM_S) & (w_max <= BOUND * paper.W_MAX_RAD_S)
+    caps = {"robot": cfg.name, "model": dynamics.model_version(cfg), "robots": args.robots, "seed": args.seed,
+            "continuous_within_1.25x": float(within.mean()),
+            "max_v_cm_s_quantiles": np.quantile(v_max, [0.5, 0.99, 1.0]).tolist(),
+            "max_abs_omega_quantiles": np.quantile(w_max, [0.5, 0.99, 1.0]).tolist()}
+    if args.caps_only:
+        out = {**caps, "seconds": time.perf_counter() - t0}
+        atomic_write_json(args.out, out)
+        print(json.dumps(out))
+        return out
     names = list(holds[0])
     fraction = {k: float(np.mean([h[k] for h in holds])) for k in names}
-    within = (v_max <= BOUND * paper.V_MAX_CM_S) & (w_max <= BOUND * paper.W_MAX_RAD_S)
     out = {"robot": cfg.name, "robots": args.robots, "trials": args.trials, "seed": args.seed,
            "fraction_holds": fraction, "all_features": float(np.mean([all(h.values()) for h in holds])),
            "continuous_within_1.25x": float(within.mean()),

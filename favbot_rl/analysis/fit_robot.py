@@ -91,6 +91,15 @@ class PaperFit:
     # error the term always allows (0: off; an 8-trial mean at 5 kHz 2 errors off zero, or a
     # flat 8 kHz row's near zero, and 5 kHz is no longer the straightest on that seed)
     straight_sigmas: float = 0.0
+    # the caps on the tolerance robots (None: ``cap``) and the weight of their term: the caps
+    # must hold on nearly every robot drawn, so a stage that targets the tail samples more
+    # robots (``n_perturb``), caps them below the check's 1.25 and weights the term up
+    perturbed_cap: float | None = None
+    caps_perturbed_weight: float = 1.0
+    # draw the sweep trials and the tolerance robots afresh at every optimiser step (the loss's
+    # ``step``) instead of once: a fixed set of ``n_perturb`` robots is met by overfitting it,
+    # while the robots outside it keep their peaks (False: the same draws at every step)
+    resample: bool = False
 
 
 _TRIAL_S = 200 / 30      # a sweep trial (characterise.SweepSettings)
@@ -138,11 +147,13 @@ def _speed(tw) -> jnp.ndarray:
     return jnp.sqrt(tw[..., 0] ** 2 + tw[..., 1] ** 2 + 1e-12)
 
 
-def _caps(v, w, spec: PaperFit, step_khz: float) -> jnp.ndarray:
-    """The excess over the caps integrated over frequency (per kHz: a narrow peak counts as
-    much on any grid, and is not diluted by the rest of the band)."""
-    return step_khz * (jnp.sum(_hinge(v - spec.cap * paper.V_MAX_CM_S))
-                       + jnp.sum(_hinge((jnp.abs(w) - spec.cap * paper.W_MAX_RAD_S) / 0.02)))
+def _caps(v, w, spec: PaperFit, step_khz: float, cap: float | None = None) -> jnp.ndarray:
+    """The excess over the caps (``cap`` x the paper's maxima, default ``spec.cap``) integrated
+    over frequency (per kHz: a narrow peak counts as much on any grid, and is not diluted by
+    the rest of the band)."""
+    cap = spec.cap if cap is None else cap
+    return step_khz * (jnp.sum(_hinge(v - cap * paper.V_MAX_CM_S))
+                       + jnp.sum(_hinge((jnp.abs(w) - cap * paper.W_MAX_RAD_S) / 0.02)))
 
 
 def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), seed: int = 0,
@@ -171,7 +182,7 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
     band_rows = jnp.asarray([f in paper.MOVING_KHZ and f != paper.V_MAX_KHZ for f in range(1, 101)], jnp.float32)
     order = jnp.asarray(order)
 
-    def loss(v: FitVars, softness, ramp=1.0):
+    def loss(v: FitVars, softness, ramp=1.0, step=0):
         p = _to_params(v, base, softness, spec.q_range)
         twists = jax.vmap(model.twist, in_axes=(0, None, None))
 
@@ -193,8 +204,10 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
             d = model.derive(q)
             tab = twists(table, q, d)
             tw = twists(coarse, q, d)
-            return noisy, rate, _fact_hinges(tab, spec), _caps(_speed(tw), tw[:, 2], spec, spec.perturbed_grid_khz)
-        noisy, rate, facts_r, caps_r = jax.vmap(robot)(keys)
+            return noisy, rate, _fact_hinges(tab, spec), _caps(_speed(tw), tw[:, 2], spec, spec.perturbed_grid_khz,
+                                                               spec.perturbed_cap)
+        draws = jax.vmap(lambda k: jax.random.fold_in(k, step))(keys) if spec.resample else keys
+        noisy, rate, facts_r, caps_r = jax.vmap(robot)(draws)
         pred = jnp.mean(noisy, axis=0)
         trial_speed = _speed(noisy)
         # any motion of a trial at a no-motion row (cm/s over 0.05, rad/s over 0.0025), and a
@@ -261,7 +274,7 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
                  "straight_noisy": ramp * spec.noisy_facts_weight * straight,
                  "turns_noisy": ramp * spec.turns_weight * turns, "band": ramp * spec.band_weight * band,
                  "caps": ramp * 5.0 * _caps(_speed(tw), tw[:, 2], spec, spec.grid_khz),
-                 "caps_perturbed": ramp * 1.0 * jnp.mean(caps_r), "calib_prior": 1e-2 * prior,
+                 "caps_perturbed": ramp * spec.caps_perturbed_weight * jnp.mean(caps_r), "calib_prior": 1e-2 * prior,
                  "q_pull": spec.q_pull * jnp.mean(jnp.log(p.mode_q)), "printed": 10.0 * printed}
         if spec.trial_bands_weight:
             parts["trial_bands"] = spec.trial_bands_weight * trial_bands

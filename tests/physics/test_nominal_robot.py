@@ -97,3 +97,37 @@ def test_straight_sigmas_only_tightens_the_straightness_term():
     t0, t2 = _terms(), _terms(straight_sigmas=2.0)
     _only_changed(t0, t2, ("straight_noisy",))
     assert t2["straight_noisy"] >= t0["straight_noisy"]
+
+
+@pytest.mark.slow
+def test_perturbed_cap_and_weight_move_only_the_tolerance_caps():
+    """``PaperFit.perturbed_cap`` / ``caps_perturbed_weight`` (the tail stage's knobs): a cap
+    below the default's 1.1 x can only raise ``caps_perturbed``; doubling its weight doubles
+    it; every other term is the same on the same draws, and the defaults are the loss as it
+    was (``perturbed_cap=None`` is ``cap``)."""
+    t0 = _terms()
+    assert _terms(perturbed_cap=fit_robot.PaperFit().cap) == t0
+    low = _terms(perturbed_cap=0.9)
+    _only_changed(t0, low, ("caps_perturbed",))
+    assert low["caps_perturbed"] > t0["caps_perturbed"] + 1e-3, (t0["caps_perturbed"], low["caps_perturbed"])
+    heavy = _terms(perturbed_cap=0.9, caps_perturbed_weight=2.0)
+    _only_changed(low, heavy, ("caps_perturbed",))
+    assert heavy["caps_perturbed"] == pytest.approx(2.0 * low["caps_perturbed"], rel=1e-5)
+
+
+@pytest.mark.slow
+def test_resample_redraws_the_samples_per_step():
+    """``PaperFit.resample``: the loss's ``step`` picks its sweep trials and tolerance robots
+    (another step, other draws: another value); off (the default), every step sees the same
+    draws, and with it on, step 0 is the same loss again (the polish and the final selection)."""
+    cfg = load_robot("favbot")
+    base = cfg.params()
+    soft = float(cfg.softness)
+    fixed = dataclasses.replace(fit_robot.PaperFit(), n_perturb=4)
+    fresh = dataclasses.replace(fixed, resample=True)
+    v = calibrate._to_vars(base, fixed.q_range)
+    lf = jax.jit(fit_robot.make_loss(TARGETS, base, fixed))
+    lr = jax.jit(fit_robot.make_loss(TARGETS, base, fresh))
+    assert float(lf(v, soft, 1.0, 0)) == float(lf(v, soft, 1.0, 7))
+    assert float(lr(v, soft, 1.0, 0)) == float(lr(v, soft, 1.0, 0))
+    assert float(lr(v, soft, 1.0, 0)) != float(lr(v, soft, 1.0, 7))
