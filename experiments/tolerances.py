@@ -90,12 +90,8 @@ def main(argv=None) -> dict:
         return out
     names = list(holds[0])
     fraction = {k: float(np.mean([h[k] for h in holds])) for k in names}
-    out = {"robot": cfg.name, "robots": args.robots, "trials": args.trials, "seed": args.seed,
-           "fraction_holds": fraction, "all_features": float(np.mean([all(h.values()) for h in holds])),
-           "continuous_within_1.25x": float(within.mean()),
-           "max_v_cm_s_quantiles": np.quantile(v_max, [0.5, 0.99, 1.0]).tolist(),
-           "max_abs_omega_quantiles": np.quantile(w_max, [0.5, 0.99, 1.0]).tolist(),
-           "seconds": time.perf_counter() - t0}
+    out = {**caps, "trials": args.trials, "fraction_holds": fraction,
+           "all_features": float(np.mean([all(h.values()) for h in holds])), "seconds": time.perf_counter() - t0}
     atomic_write_json(args.out, out)
     lines = [f"# Paper features across {args.robots} robots drawn from the tolerances of `{cfg.name}`", "",
              f"Regenerate: `python experiments/tolerances.py --robots {args.robots} --trials {args.trials} "
