@@ -2,7 +2,7 @@
 
     JAX_PLATFORMS=cpu python experiments/fit_nominal_robot.py [--out favbot_rl/configs/robot/favbot.yaml]
         [--targets CSV] [--starts 8] [--steps 2500] [--seed 0] [--name favbot] [--warm ROBOT]
-        [--spec default|tolerant] [--fine-tune]
+        [--spec default|tolerant|tail|tail-facts] [--fine-tune]
 
 The whole chain, scripted:
 
@@ -28,8 +28,8 @@ The whole chain, scripted:
 further stage of a fit: the shipped nominal robot is the last of a chain of warm-started
 stages, see its report). ``--fine-tune`` makes such a stage a fine-tune (the dead zone sharp
 from the first step, every term at full weight, smaller steps); ``--spec`` picks the stage's
-loss (``SPECS``: ``tolerant`` weighs the tail of the tolerance robots). The report records
-the stage.
+loss (``SPECS``: ``tolerant``, ``tail`` and ``tail-facts`` weigh the tail of the tolerance
+robots). The report records the stage.
 """
 
 from __future__ import annotations
@@ -166,7 +166,7 @@ def fit(start: RobotConfig, targets, *, starts: int, steps: int, seed: int, spec
     finals, losses = calibrate.optimise(loss, v0, starts=starts, steps=steps, lr=0.003 if fine_tune else 0.01,
                                         seed=seed, init_noise=init_noise, soft_hi=soft if fine_tune else 0.3,
                                         soft_lo=soft, polish_steps=0 if spec.resample else 300,
-                                        report_every=250, ramp=not fine_tune, pass_step=spec.resample)
+                                        report_every=250, ramp=not fine_tune)
     best = int(jnp.argmin(losses))
     vbest = jax.tree_util.tree_map(lambda a: a[best], finals)
     fitted = calibrate.to_config(start, calibrate._to_params(vbest, base, float(start.softness), spec.q_range))

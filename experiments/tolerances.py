@@ -11,7 +11,7 @@ drive vary) and the paper's features on it (``favbot_rl.analysis.paper``); and i
 response on a 0.01 kHz grid (the maxima between the commanded frequencies). Writes the
 fraction of robots where each feature holds, and where the continuous maxima stay within
 1.25 x the paper's (6.9 cm/s, 0.19 rad/s), to JSON and a markdown table. ``--caps-only``
-skips the sweeps (the continuous maxima alone, ~30 s instead of ~5 min: a fit stage's check);
+skips the sweeps (the continuous maxima alone, ~12 s instead of ~5 min here: a fit stage's check);
 it writes JSON only, by default ``results/robot/<robot>.caps-seed<seed>.json``.
 """
 
@@ -69,8 +69,8 @@ def main(argv=None) -> dict:
     holds, v_max, w_max = [], [], []
     for i in range(0, args.robots, CHUNK):
         sl = jax.tree_util.tree_map(lambda x: x[i:i + CHUNK], robots)
-        sweep_keys = jax.random.split(jax.random.PRNGKey(args.seed + 1 + i), len(keys[i:i + CHUNK]))
         if not args.caps_only:
+            sweep_keys = jax.random.split(jax.random.PRNGKey(args.seed + 1 + i), len(keys[i:i + CHUNK]))
             metrics = np.asarray(batched(sweep_keys, sl), np.float64)
             holds += [paper.sweep_features(records_of(m)) for m in metrics]
         vm, wm = (np.asarray(x) for x in maxima(sl))

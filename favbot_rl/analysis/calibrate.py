@@ -137,7 +137,7 @@ def make_loss(sweep: Sweep, base: RobotParams, *, n_perturb=8, seed=0, dead_marg
     calib0 = base.mode_calib
     keys = jax.random.split(jax.random.PRNGKey(seed), n_perturb)
 
-    def loss(v: FitVars, softness, ramp=1.0):
+    def loss(v: FitVars, softness, ramp=1.0, step=0):   # the same draws at every step
         p = _to_params(v, base, softness)
         def noisy_twist(key):  # a perturbed robot with its noise processes at a random state
             k1, k2 = jax.random.split(key)
@@ -166,13 +166,11 @@ _twists = jax.jit(jax.vmap(model.twist, in_axes=(0, None)))
 
 
 def optimise(loss, v0: FitVars, *, starts: int, steps: int, lr: float, seed: int, init_noise: float,
-             soft_hi: float, soft_lo: float, polish_steps: int, report_every: int = 0, ramp: bool = True,
-             pass_step: bool = False):
-    """Minimise ``loss(vars, softness, ramp)`` (``ramp`` 0 -> 1 over the first half: the weight
-    of terms that should come in gradually; 1 throughout with ``ramp=False``; with
-    ``pass_step`` the Adam step's index as a fourth argument, for losses that redraw their
-    samples every step: the polish and the final loss use step 0) from ``starts`` jittered copies of ``v0`` (start 0 is
-    ``v0`` itself; ``init_noise`` a scale, or a ``FitVars`` of scales per variable): Adam while
+             soft_hi: float, soft_lo: float, polish_steps: int, report_every: int = 0, ramp: bool = True):
+    """Minimise ``loss(vars, softness, ramp, step)`` (``ramp`` 0 -> 1 over the first half: the
+    weight of terms that should come in gradually, 1 throughout with ``ramp=False``; ``step``
+    the Adam step's index, for a loss that redraws its samples every step, 0 in the polish and
+    the final loss) from ``starts`` jittered copies of ``v0`` (start 0 is ``v0`` itself; ``init_noise`` a scale, or a ``FitVars`` of scales per variable): Adam while
     the dead zone sharpens from ``soft_hi`` to ``soft_lo``, then L-BFGS on the sharp loss.
     ``report_every`` > 0 prints the starts' losses every so many Adam steps. Returns every
     start's final vars and loss."""
@@ -198,9 +196,8 @@ def optimise(loss, v0: FitVars, *, starts: int, steps: int, lr: float, seed: int
             v, state = carry
             frac = i / steps
             softness = soft_hi * (soft_lo / soft_hi) ** jnp.minimum(1.0, 1.5 * frac)
-            args = (v, softness, jnp.minimum(1.0, 2.0 * frac) if ramp else 1.0)
-            val, g = jax.value_and_grad(loss)(*args, i.astype(jnp.int32)) if pass_step \
-                else jax.value_and_grad(loss)(*args)
+            val, g = jax.value_and_grad(loss)(v, softness, jnp.minimum(1.0, 2.0 * frac) if ramp else 1.0,
+                                              i.astype(jnp.int32))
             upd, state = opt.update(g, state, v)
             if report_every:
                 jax.lax.cond(jnp.mod(i, report_every) == 0,
