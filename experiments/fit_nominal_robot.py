@@ -2,7 +2,8 @@
 
     JAX_PLATFORMS=cpu python experiments/fit_nominal_robot.py [--out favbot_rl/configs/robot/favbot.yaml]
         [--targets CSV] [--starts 8] [--steps 2500] [--seed 0] [--name favbot] [--warm ROBOT]
-        [--spec default|tolerant|tail|tail-facts] [--fine-tune]
+        [--spec default|tolerant|tail|tail-facts|tail-robots|tail-signs] [--spec-set FIELD=VALUE ...]
+        [--fine-tune]
 
 The whole chain, scripted:
 
@@ -28,8 +29,8 @@ The whole chain, scripted:
 further stage of a fit: the shipped nominal robot is the last of a chain of warm-started
 stages, see its report). ``--fine-tune`` makes such a stage a fine-tune (the dead zone sharp
 from the first step, every term at full weight, smaller steps); ``--spec`` picks the stage's
-loss (``SPECS``: ``tolerant``, ``tail`` and ``tail-facts`` weigh the tail of the tolerance
-robots). The report records the stage.
+loss (``SPECS``: ``tolerant``, ``tail``, ``tail-facts``, ``tail-robots`` and ``tail-signs`` weigh
+the tail of the tolerance robots) and ``--spec-set FIELD=VALUE`` changes one of its numbers. The report records the stage.
 """
 
 from __future__ import annotations
@@ -77,12 +78,16 @@ TOLERANCES = ("length_rel_sigma", "diameter_rel_sigma", "bristle_tilt_sigma_deg"
 CHECK_SEEDS, CHECK_TRIALS = tuple(range(10)), 16
 #: the loss of a stage (``--spec``). ``default`` is ``PaperFit()``. The others aim at issue 12's
 #: two checks the shipped robot misses, 99 % of 1,000 tolerance robots within 1.25 x the paper's
-#: maxima and every feature on 10 of 10 sweep seeds, as three fine-tune stages in turn:
+#: maxima and every feature on 10 of 10 sweep seeds, as fine-tune stages in turn:
 #: ``tolerant``, 64 tolerance robots per evaluation capped at 1.1 x and weighted 50x, 5 kHz
 #: straighter than every other 1-12 kHz row by 2 sampling errors; ``tail``, the same with the
 #: robots and trials redrawn at every step (a fixed 64 is met by overfitting them); ``tail-facts``,
 #: that with the facts weighted up (the sweep-mean facts 3x, the 9 / 11 kHz signs 2x, Set 2's
-#: turns by 2 sampling errors, motion and stillness on every trial)
+#: turns by 2 sampling errors, motion and stillness on every trial); ``tail-robots``, ``tail`` with
+#: only the tolerance robots redrawn (the facts meet a fixed sweep, a smooth target, as in
+#: ``tolerant``, while the caps see fresh robots); ``tail-signs``, that with the tight bands' turn
+#: directions by 3 sampling errors, Set 2's turns by 2 and the 9 / 11 kHz signs weighted 2x.
+#: ``--spec-set`` changes single numbers of a stage (results/robot/stages/README.md lists the chain)
 _TOLERANT = dict(n_perturb=64, perturbed_cap=1.1, caps_perturbed_weight=50.0, straight_sigmas=2.0)
 SPECS = {
     "default": fit_robot.PaperFit(),
@@ -90,6 +95,9 @@ SPECS = {
     "tail": fit_robot.PaperFit(**_TOLERANT, resample=True),
     "tail-facts": fit_robot.PaperFit(**_TOLERANT, resample=True, set2_sigmas=2.0, trial_bands_weight=1.0,
                                      noisy_facts_weight=3.0, turns_weight=0.6),
+    "tail-robots": fit_robot.PaperFit(**_TOLERANT, resample=True, resample_sweep=False),
+    "tail-signs": fit_robot.PaperFit(**_TOLERANT, resample=True, resample_sweep=False, sign_sigmas=3.0,
+                                     set2_sigmas=2.0, turns_weight=0.6),
 }
 
 
@@ -111,13 +119,17 @@ def plan_robot(name: str = "favbot") -> RobotConfig:
     return dataclasses.replace(template, modes=modes, speed_scale_cm_s=16.2)
 
 
-def check(cfg: RobotConfig, seeds=CHECK_SEEDS, trials=CHECK_TRIALS) -> dict:
-    """The paper's features on several seeded sweeps, and the continuous maxima."""
+def check(cfg: RobotConfig, seeds=CHECK_SEEDS, trials=CHECK_TRIALS, rows=()) -> dict:
+    """The paper's features on several seeded sweeps, and the continuous maxima (``rows``: also
+    each sweep's v, omega and omega spread at these commanded frequencies, kHz)."""
     per_seed = []
     for s in seeds:
         records = run_sweep(cfg, trials=trials, seed=int(s))["records"]
         per_seed.append({"seed": int(s), "failed": paper.failed(paper.sweep_features(records)),
                          **paper.band_offenders(records)})
+        if rows:
+            by = {int(r["freq_khz"]): r for r in records}
+            per_seed[-1]["rows"] = {f: {k: float(by[f][k]) for k in ("v", "omega", "omega_std")} for f in rows}
     return {"seeds": [int(s) for s in seeds], "trials": trials, "per_seed": per_seed,
             "all_hold": all(not r["failed"] for r in per_seed),
             "continuous": fit_robot.continuous_maxima(cfg.params())}
@@ -146,6 +158,31 @@ def relabel(cfg: RobotConfig) -> RobotConfig:
         _, bc, o, calib = min(options)
         modes.append(dataclasses.replace(m, boundary=bc, order=o, calib=round(calib, 5)))
     return cfg.replace(modes=tuple(modes))
+
+
+def spec_with(spec: fit_robot.PaperFit, changes) -> fit_robot.PaperFit:
+    """``spec`` with ``FIELD=VALUE`` changes to its numeric and boolean fields."""
+    # a number that is off by default (None) takes a float
+    kinds = {f.name: float if getattr(spec, f.name) is None else type(getattr(spec, f.name))
+             for f in dataclasses.fields(spec)}
+    numeric = sorted(k for k, t in kinds.items() if t in (int, float, bool))
+    out = {}
+    for item in changes:
+        name, sep, value = item.partition("=")
+        if not sep or name not in numeric:
+            raise ValueError(f"--spec-set {item!r}: expected FIELD=VALUE with FIELD one of {numeric}")
+        kind = kinds[name]
+        try:
+            if kind is bool:
+                if value not in ("true", "false"):
+                    raise ValueError
+                out[name] = value == "true"
+            else:
+                out[name] = kind(value)
+        except ValueError:
+            raise ValueError(f"--spec-set {item!r}: {name} takes {'true or false' if kind is bool else kind.__name__}"
+                             f", got {value!r}") from None
+    return dataclasses.replace(spec, **out)
 
 
 def fit(start: RobotConfig, targets, *, starts: int, steps: int, seed: int, spec=fit_robot.PaperFit(),
@@ -185,6 +222,8 @@ def main(argv=None) -> dict:
     ap.add_argument("--steps", type=int, default=2500)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--spec", default="default", choices=list(SPECS), help="the stage's loss (SPECS)")
+    ap.add_argument("--spec-set", action="append", default=[], metavar="FIELD=VALUE",
+                    help="change one number of the stage's loss (a PaperFit field; repeatable)")
     ap.add_argument("--fine-tune", action="store_true",
                     help="a stage from the --warm robot: sharp dead zone, full weights, small steps")
     ap.add_argument("--check-seeds", type=int, default=len(CHECK_SEEDS))
@@ -192,14 +231,19 @@ def main(argv=None) -> dict:
     args = ap.parse_args(argv)
     if args.fine_tune and not args.warm:
         ap.error("--fine-tune needs --warm ROBOT (a fitted robot to start from)")
+    try:
+        spec = spec_with(SPECS[args.spec], args.spec_set)
+    except ValueError as e:
+        ap.error(str(e))
     t0 = time.perf_counter()
     start = prepare_start(load_robot(args.warm).replace(name=args.name) if args.warm else plan_robot(args.name))
     targets = calibrate.read_sweep_csv(args.targets)
     fitted, report = fit(start, targets, starts=args.starts, steps=args.steps, seed=args.seed,
-                         spec=SPECS[args.spec], fine_tune=args.fine_tune)
+                         spec=spec, fine_tune=args.fine_tune)
     fitted = relabel(fitted)
     report["fit_s"] = time.perf_counter() - t0
-    report["stage"] = {"warm": args.warm, "spec": args.spec, "fine_tune": args.fine_tune, "starts": args.starts,
+    report["stage"] = {"warm": args.warm, "spec": args.spec, "spec_set": args.spec_set, "fine_tune": args.fine_tune,
+                       "starts": args.starts,
                        "steps": args.steps, "seed": args.seed}
     report["check"] = check(fitted, seeds=range(args.check_seeds), trials=args.check_trials)
     report["targets"] = str(args.targets)

@@ -94,8 +94,9 @@ def main(argv=None) -> dict:
            "all_features": float(np.mean([all(h.values()) for h in holds])), "seconds": time.perf_counter() - t0}
     atomic_write_json(args.out, out)
     lines = [f"# Paper features across {args.robots} robots drawn from the tolerances of `{cfg.name}`", "",
-             f"Regenerate: `python experiments/tolerances.py --robots {args.robots} --trials {args.trials} "
-             f"--seed {args.seed}`. Each robot: one perturbation draw, a sweep of {args.trials} trials.", "",
+             f"Regenerate: `python experiments/tolerances.py --robot {args.robot} --robots {args.robots} "
+             f"--trials {args.trials} --seed {args.seed}`. Each robot: one perturbation draw, a sweep of "
+             f"{args.trials} trials.", "",
              "| feature | fraction of robots where it holds |", "|---|---|"]
     lines += [f"| {k} | {v:.3f} |" for k, v in fraction.items()]
     lines += [f"| every feature at once | {out['all_features']:.3f} |",

@@ -91,6 +91,11 @@ class PaperFit:
     # error the term always allows (0: off; an 8-trial mean at 5 kHz 2 errors off zero, or a
     # flat 8 kHz row's near zero, and 5 kHz is no longer the straightest on that seed)
     straight_sigmas: float = 0.0
+    # the other rows' turns, less their allowance, enter the straightness term signed (a row
+    # nearer zero than its allowance is pulled away from zero) instead of clipped at zero
+    # (False: there the clipped curvature is 0 and passes no gradient, so the term saturates
+    # instead of moving the row; kept for the stages fitted with it)
+    straight_signed: bool = False
     # the caps on the tolerance robots (None: ``cap``) and the weight of their term: the caps
     # must hold on nearly every robot drawn, so a stage that targets the tail samples more
     # robots (``n_perturb``), caps them below the check's 1.25 and weights the term up
@@ -100,6 +105,14 @@ class PaperFit:
     # ``step``) instead of once: a fixed set of ``n_perturb`` robots is met by overfitting it,
     # while the robots outside it keep their peaks (False: the same draws at every step)
     resample: bool = False
+    # with ``resample``, redraw the sweep trials too (False: only the tolerance robots, so the
+    # facts are met on a fixed sweep, a smooth target, while the caps see fresh robots)
+    resample_sweep: bool = True
+    # the stated turn directions of the tight bands (CW 56-58, CCW 59-62 kHz) in the sweep's mean
+    # by this many sampling errors, and their radius within the paper's with the turn taken that
+    # many errors nearer zero (0: off; 58 kHz sits next to the CW / CCW boundary, and the trials'
+    # resonance shifts carry it across on some 16-trial sweeps: 'motion' and 'tight CW' fail there)
+    sign_sigmas: float = 0.0
 
 
 _TRIAL_S = 200 / 30      # a sweep trial (characterise.SweepSettings)
@@ -186,11 +199,12 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
         p = _to_params(v, base, softness, spec.q_range)
         twists = jax.vmap(model.twist, in_axes=(0, None, None))
 
-        def robot(key):
+        def robot(sweep_key, robot_key):
             """One trial of the sweep (this robot as built, its setup and noise drawn): its
             noisy twist at the targets; and one tolerance robot (build drawn too): its facts
             and caps."""
-            k1, k2, k3 = jax.random.split(key, 3)
+            k1, k2, _ = jax.random.split(sweep_key, 3)
+            k3 = jax.random.split(robot_key, 3)[2]
             s = dynamics.perturb(k1, p, 1.0, build=0.0)
             ns = dynamics.init_noise(k2, s)
             ds = model.derive(s)
@@ -207,7 +221,7 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
             return noisy, rate, _fact_hinges(tab, spec), _caps(_speed(tw), tw[:, 2], spec, spec.perturbed_grid_khz,
                                                                spec.perturbed_cap)
         draws = jax.vmap(lambda k: jax.random.fold_in(k, step))(keys) if spec.resample else keys
-        noisy, rate, facts_r, caps_r = jax.vmap(robot)(draws)
+        noisy, rate, facts_r, caps_r = jax.vmap(robot)(draws if spec.resample_sweep else keys, draws)
         pred = jnp.mean(noisy, axis=0)
         trial_speed = _speed(noisy)
         # any motion of a trial at a no-motion row (cm/s over 0.05, rad/s over 0.0025), and a
@@ -233,7 +247,8 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
         low = jnp.arange(12)
         s5 = paper.STRAIGHTEST_KHZ - 1
         err = omega_std / jnp.sqrt(jnp.float32(spec.sweep_trials))
-        curv = jax.nn.relu(jnp.abs(pred_tab[low, 2]) - spec.straight_sigmas * err[low]) / (noisy_speed[low] + 0.05)
+        turn_low = jnp.abs(pred_tab[low, 2]) - spec.straight_sigmas * err[low]
+        curv = (turn_low if spec.straight_signed else jax.nn.relu(turn_low)) / (noisy_speed[low] + 0.05)
         curv5 = jnp.sqrt(pred_tab[s5, 2] ** 2 + ((1.0 + spec.straight_sigmas) * err[s5]) ** 2) / (noisy_speed[s5] + 0.05)
         straight = _hinge((spec.straight_factor * curv5 - jnp.min(jnp.where(low != s5, curv, jnp.inf))) / 0.01)
         # Set 1's turns (9 kHz CW, 11 kHz CCW) hold their sign in the sweep's mean: 3 sampling errors
@@ -280,6 +295,13 @@ def make_loss(targets: Sweep, base: RobotParams, spec: PaperFit = PaperFit(), se
             parts["trial_bands"] = spec.trial_bands_weight * trial_bands
         if spec.set2_sigmas:
             parts["set2_noisy"] = ramp * spec.noisy_facts_weight * set2_noisy
+        if spec.sign_sigmas:
+            rows = jnp.arange(55, 62)                     # 56..62 kHz
+            sgn = jnp.where(rows < 58, -1.0, 1.0)          # CW below 59 kHz, CCW from it
+            turn = sgn * pred_tab[rows, 2] - spec.sign_sigmas * err[rows]   # the turn a sweep can count on
+            radius = noisy_speed[rows] - paper.TIGHT_RADIUS_CM * jax.nn.relu(turn)
+            parts["signs_noisy"] = ramp * spec.noisy_facts_weight * (
+                jnp.sum(_hinge((spec.sign_margin - turn) / 0.01)) + jnp.sum(_hinge(radius / 0.05)))
         return parts if terms else sum(parts.values())
     return loss
 

@@ -131,3 +131,49 @@ def test_resample_redraws_the_samples_per_step():
     assert float(lf(v, soft, 1.0, 0)) == float(lf(v, soft, 1.0, 7))
     assert float(lr(v, soft, 1.0, 0)) == float(lr(v, soft, 1.0, 0))
     assert float(lr(v, soft, 1.0, 0)) != float(lr(v, soft, 1.0, 7))
+
+
+@pytest.mark.slow
+def test_resample_robots_only_keeps_the_sweep_trials():
+    """``PaperFit.resample_sweep=False`` (the ``tail-robots`` stage): another step redraws the
+    tolerance robots (their facts and caps move) and keeps the sweep trials: every other term is
+    the fixed-draw loss's, at any step."""
+    cfg = load_robot("favbot")
+    base = cfg.params()
+    soft = float(cfg.softness)
+    fixed = dataclasses.replace(fit_robot.PaperFit(), n_perturb=4)
+    robots = dataclasses.replace(fixed, resample=True, resample_sweep=False)
+    v = calibrate._to_vars(base, fixed.q_range)
+    lf = jax.jit(fit_robot.make_loss(TARGETS, base, fixed, terms=True))
+    lr = jax.jit(fit_robot.make_loss(TARGETS, base, robots, terms=True))
+    as_floats = lambda t: {k: float(x) for k, x in t.items()}
+    f0, r0, r7 = (as_floats(t) for t in (lf(v, soft, 1.0, 7), lr(v, soft, 1.0, 0), lr(v, soft, 1.0, 7)))
+    tolerance = ("facts_perturbed", "caps_perturbed")
+    for k in f0:
+        if k not in tolerance:
+            assert r0[k] == f0[k] == r7[k], k
+    assert r0["facts_perturbed"] != r7["facts_perturbed"]
+
+
+@pytest.mark.slow
+def test_straight_signed_only_changes_the_straightness_term():
+    """``PaperFit.straight_signed``: with no allowance it is the clipped term exactly; with an
+    allowance larger than the rows' turns the clipped curvatures sit at zero, while the signed
+    ones go below it: a larger term, growing with the allowance, and no other term moves."""
+    _only_changed(_terms(), _terms(straight_signed=True), ())
+    clipped = [_terms(straight_sigmas=s)["straight_noisy"] for s in (20.0, 40.0)]
+    signed = [_terms(straight_sigmas=s, straight_signed=True) for s in (20.0, 40.0)]
+    _only_changed(_terms(straight_sigmas=20.0), signed[0], ("straight_noisy",))
+    assert signed[0]["straight_noisy"] > clipped[0]
+    assert signed[1]["straight_noisy"] > signed[0]["straight_noisy"]
+
+
+@pytest.mark.slow
+def test_sign_sigmas_holds_the_tight_bands_by_their_sampling_error():
+    """``PaperFit.sign_sigmas``: the tight bands' turn directions by that many sampling errors; a
+    term of its own (off by default), rising with the allowance, every other term unchanged."""
+    t0 = _terms()
+    assert "signs_noisy" not in t0
+    t3, t30 = _terms(sign_sigmas=3.0), _terms(sign_sigmas=30.0)
+    _only_changed(t0, t3, ("signs_noisy",))
+    assert 0.0 <= t3["signs_noisy"] < t30["signs_noisy"]
