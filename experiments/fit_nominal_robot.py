@@ -49,7 +49,8 @@ import numpy as np
 from favbot_rl import config
 from favbot_rl.analysis import calibrate, fit_robot, paper
 from favbot_rl.analysis.characterise import run_sweep
-from favbot_rl.config import DATA_ROOT
+from favbot_rl.config import DATA_ROOT, ConfigError
+from favbot_rl.envs.overrides import parse_sets
 from favbot_rl.io import atomic_write_json
 from favbot_rl.physics import model
 from favbot_rl.physics.params import BEAM_EIGENVALUES, BristleConfig, ModeConfig, NoiseConfig, RobotConfig, load_robot
@@ -161,28 +162,9 @@ def relabel(cfg: RobotConfig) -> RobotConfig:
 
 
 def spec_with(spec: fit_robot.PaperFit, changes) -> fit_robot.PaperFit:
-    """``spec`` with ``FIELD=VALUE`` changes to its numeric and boolean fields."""
-    # a number that is off by default (None) takes a float
-    kinds = {f.name: float if getattr(spec, f.name) is None else type(getattr(spec, f.name))
-             for f in dataclasses.fields(spec)}
-    numeric = sorted(k for k, t in kinds.items() if t in (int, float, bool))
-    out = {}
-    for item in changes:
-        name, sep, value = item.partition("=")
-        if not sep or name not in numeric:
-            raise ValueError(f"--spec-set {item!r}: expected FIELD=VALUE with FIELD one of {numeric}")
-        kind = kinds[name]
-        try:
-            if kind is bool:
-                if value not in ("true", "false"):
-                    raise ValueError
-                out[name] = value == "true"
-            else:
-                out[name] = kind(value)
-        except ValueError:
-            raise ValueError(f"--spec-set {item!r}: {name} takes {'true or false' if kind is bool else kind.__name__}"
-                             f", got {value!r}") from None
-    return dataclasses.replace(spec, **out)
+    """``spec`` with ``FIELD=VALUE`` changes (values parsed as YAML and checked against the
+    field's type, as every ``--set`` is)."""
+    return config.from_dict(fit_robot.PaperFit, {**config.to_dict(spec), **parse_sets(changes)}, _where="spec")
 
 
 def fit(start: RobotConfig, targets, *, starts: int, steps: int, seed: int, spec=fit_robot.PaperFit(),
@@ -233,8 +215,8 @@ def main(argv=None) -> dict:
         ap.error("--fine-tune needs --warm ROBOT (a fitted robot to start from)")
     try:
         spec = spec_with(SPECS[args.spec], args.spec_set)
-    except ValueError as e:
-        ap.error(str(e))
+    except ConfigError as e:
+        ap.error(f"--spec-set: {e}")
     t0 = time.perf_counter()
     start = prepare_start(load_robot(args.warm).replace(name=args.name) if args.warm else plan_robot(args.name))
     targets = calibrate.read_sweep_csv(args.targets)

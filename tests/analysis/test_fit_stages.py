@@ -36,10 +36,10 @@ def test_spec_set_changes_one_field(fnr):
 
 @pytest.mark.parametrize("argv, message", [(["--fine-tune"], "--fine-tune needs --warm"),
                                            (["--spec", "nope"], "invalid choice: 'nope'"),
-                                           (["--spec-set", "nope=1"], "FIELD one of ["),
-                                           (["--spec-set", "straight_sigmas"], "expected FIELD=VALUE"),
-                                           (["--spec-set", "straight_sigmas=x"], "takes float, got 'x'"),
-                                           (["--spec-set", "resample=1"], "takes true or false, got '1'")])
+                                           (["--spec-set", "nope=1"], "unknown key 'spec.nope' for PaperFit"),
+                                           (["--spec-set", "straight_sigmas"], "is not KEY=VALUE"),
+                                           (["--spec-set", "straight_sigmas=x"], "expected a number, got 'x'"),
+                                           (["--spec-set", "resample=1"], "expected true or false, got 1")])
 def test_bad_stage_options_are_refused(fnr, argv, message, capsys, tmp_path):
     with pytest.raises(SystemExit) as e:
         fnr.main(argv + ["--out", str(tmp_path / "r.yaml"), "--report", str(tmp_path / "r.json")])
