@@ -53,9 +53,9 @@ def main(argv=None) -> dict:
         # (the sampling error of a sweep's mean), and the trial-to-trial spread within a sweep
         omega = np.array([[r["rows"][f]["omega"] for f in ROWS] for r in c["per_seed"]])
         spread = np.array([[r["rows"][f]["omega_std"] for f in ROWS] for r in c["per_seed"]])
-        rows = {f: {"omega_mean": float(omega[:, i].mean()), "omega_sd_over_seeds": float(omega[:, i].std(ddof=1))
-                    if len(seeds) > 1 else None, "trial_spread": float(spread[:, i].mean())}
-                for i, f in enumerate(ROWS)}
+        sd = omega.std(axis=0, ddof=1) if len(seeds) > 1 else [None] * len(ROWS)
+        rows = {f: {"omega_mean": float(omega[:, i].mean()), "omega_sd_over_seeds": None if sd[i] is None else float(sd[i]),
+                    "trial_spread": float(spread[:, i].mean())} for i, f in enumerate(ROWS)}
         row = {"robot": name, "model": model_version(cfg), "hold": len(seeds) - len(failed),
                "of": len(seeds), "failed": failed, "rows": rows, "seconds": round(time.perf_counter() - t0, 1)}
         out["robots"].append(row)

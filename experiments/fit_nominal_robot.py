@@ -30,7 +30,8 @@ further stage of a fit: the shipped nominal robot is the last of a chain of warm
 stages, see its report). ``--fine-tune`` makes such a stage a fine-tune (the dead zone sharp
 from the first step, every term at full weight, smaller steps); ``--spec`` picks the stage's
 loss (``SPECS``: ``tolerant``, ``tail``, ``tail-facts``, ``tail-robots`` and ``tail-signs`` weigh
-the tail of the tolerance robots) and ``--spec-set FIELD=VALUE`` changes one of its numbers. The report records the stage.
+the tail of the tolerance robots) and ``--spec-set FIELD=VALUE`` changes one of its numbers.
+The report records the stage.
 """
 
 from __future__ import annotations
@@ -225,8 +226,7 @@ def main(argv=None) -> dict:
     fitted = relabel(fitted)
     report["fit_s"] = time.perf_counter() - t0
     report["stage"] = {"warm": args.warm, "spec": args.spec, "spec_set": args.spec_set, "fine_tune": args.fine_tune,
-                       "starts": args.starts,
-                       "steps": args.steps, "seed": args.seed}
+                       "starts": args.starts, "steps": args.steps, "seed": args.seed}
     report["check"] = check(fitted, seeds=range(args.check_seeds), trials=args.check_trials)
     report["targets"] = str(args.targets)
     report["q"] = [m.q for m in fitted.modes]
