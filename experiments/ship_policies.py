@@ -11,7 +11,8 @@ its memoryless baseline ``ppo-randomised-duration``, their own training distribu
 and scenario): success >= 0.995 (else the highest success), then the shortest mission time. It is written with ``control.learned.export_policy`` as
 ``KIND`` (seed 0) or ``KIND-seedS``, with ``info.json`` holding how it was trained and
 chosen, the model version, and a held-out evaluation (1000 episodes, seed 1000) beside
-Set 1 on the same episodes. A run directory that already finished is not retrained.
+Set 1 on the same episodes. A run directory that already finished is not retrained, if it
+trained on today's model (else the script stops: give another ``--runs``).
 ``ppo-sb3`` (``SB3_KINDS``) is Stable-Baselines3's PPO on the benchmark's in-distribution task,
 shipped as its final model (``control.sb3_policy.export_sb3_policy``) with the same info.
 """
@@ -151,13 +152,32 @@ def ship_sb3(kind: str, seed: int, runs: Path) -> dict:
     return info
 
 
+def check_run_model(run: Path) -> None:
+    """A finished run is reused only if it trained on today's model (its ``metrics.json``
+    names it): otherwise the shipped policy would be one trained on another robot."""
+    import json
+
+    from favbot_rl.config import load
+    from favbot_rl.envs.config import EnvConfig
+    from favbot_rl.envs.core import robot_configs
+    from favbot_rl.physics.dynamics import model_version
+
+    trained = json.loads((run / "metrics.json").read_text()).get("model")
+    today = model_version(*robot_configs(load(EnvConfig, run / "env_config.yaml", "env")))
+    if trained != today:
+        raise SystemExit(f"{run}: trained on the model {trained or '(none recorded)'}, today's is {today}: "
+                         f"give another --runs to train afresh")
+
+
 def ship(kind: str, seed: int, runs: Path, last: int) -> dict:
     if kind in SB3_KINDS:
         return ship_sb3(kind, seed, runs)
     description, config, extra = KINDS[kind]
     run = runs / f"{kind}-seed{seed}"
     train_cmd = ["train", "--config", config, "--seed", str(seed), "--out", str(run), *extra]
-    if not (run / "metrics.json").exists():
+    if (run / "metrics.json").exists():
+        check_run_model(run)
+    else:
         t0 = time.perf_counter()
         if cli(train_cmd) != 0:
             raise SystemExit(f"training {run} failed")

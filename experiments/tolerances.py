@@ -96,7 +96,7 @@ def main(argv=None) -> dict:
     lines = [f"# Paper features across {args.robots} robots drawn from the tolerances of `{cfg.name}`", "",
              f"Regenerate: `python experiments/tolerances.py --robot {args.robot} --robots {args.robots} "
              f"--trials {args.trials} --seed {args.seed}`. Each robot: one perturbation draw, a sweep of "
-             f"{args.trials} trials.", "",
+             f"{args.trials} trials. Model `{caps['model']}`.", "",
              "| feature | fraction of robots where it holds |", "|---|---|"]
     lines += [f"| {k} | {v:.3f} |" for k, v in fraction.items()]
     lines += [f"| every feature at once | {out['all_features']:.3f} |",

@@ -3,6 +3,7 @@ the repository's scripts (``benchmarks/``, ``experiments/``) importable by path.
 
 import importlib.util
 import os
+import sys
 from pathlib import Path
 
 import jax
@@ -40,6 +41,7 @@ def load_script():
         path = ROOT / relpath
         spec = importlib.util.spec_from_file_location(path.stem, path)
         mod = importlib.util.module_from_spec(spec)
+        sys.modules[spec.name] = mod   # registered first, as an import does (dataclasses look it up)
         spec.loader.exec_module(mod)
         return mod
     return load

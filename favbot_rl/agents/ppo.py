@@ -43,9 +43,10 @@ from favbot_rl.agents.networks import ActorCritic, make_network
 from favbot_rl.config import to_dict
 from favbot_rl.envs.brax_base import State
 from favbot_rl.envs.config import EnvConfig
-from favbot_rl.envs.core import FavbotEnv
+from favbot_rl.envs.core import FavbotEnv, robot_configs
 from favbot_rl.envs.wrappers import AutoReset
 from favbot_rl.io import atomic_write_json
+from favbot_rl.physics.dynamics import model_version
 
 
 class RunnerState(NamedTuple):
@@ -286,7 +287,8 @@ def train_loop(cfg: PPOConfig, env_cfg: EnvConfig, out: str | Path, *, resume: b
     """Run (or continue) a training run in ``out``: jitted chunks, logs, checkpoints.
 
     ``out`` receives ``checkpoints/`` (see ``favbot_rl.agents.checkpoint``) and ``metrics.json``
-    (one row per update: the learning curve; ``perf/wall_s`` is the
+    (``model``: the ``dynamics.model_version`` trained on; a resume on another model is refused;
+    ``rows``, one per update: the learning curve; ``perf/wall_s`` is the
     training wall time so far, compile included), both rewritten atomically at each checkpoint.
     The curve is also stored in the checkpoint's own metadata, so state and curve are committed
     in one step: a resume takes its rows from there (``metrics.json`` may lag by a kill).
@@ -299,11 +301,17 @@ def train_loop(cfg: PPOConfig, env_cfg: EnvConfig, out: str | Path, *, resume: b
     out = Path(out)
     trainer = trainer or make_trainer(cfg, env_cfg)
     key = jax.random.PRNGKey(cfg.seed)
+    model = model_version(*robot_configs(env_cfg))   # what the run trains on, recorded with it
     rows: list[dict] = []
     if resume:
         template = jax.eval_shape(trainer.init, key)
         runner, meta = checkpoint.restore(out / "checkpoints", template,
                                           report=lambda line: print(f"ppo-jax: {line}"))
+        if meta.get("model", model) != model:   # (a checkpoint of an older version names none)
+            raise checkpoint.CheckpointError(
+                f"{out}: trained on the model {meta['model']}, today's is {model} (a robot refitted or "
+                f"the dynamics revised since): resuming would train one policy on two robots; train "
+                f"afresh into another --out")
         if "rows" in meta:   # the learning curve, committed with the checkpoint
             rows = list(meta["rows"])
         else:                # a checkpoint of an older version: the curve from metrics.json
@@ -327,10 +335,10 @@ def train_loop(cfg: PPOConfig, env_cfg: EnvConfig, out: str | Path, *, resume: b
     def save():
         saved[0] = int(runner.update)
         meta = {"update": int(runner.update), "env_steps": int(runner.update) * cfg.batch_size,
-                "config": to_dict(cfg), "env_config": to_dict(env_cfg), "rows": rows}
+                "config": to_dict(cfg), "env_config": to_dict(env_cfg), "model": model, "rows": rows}
         # one commit: arrays and learning curve together; metrics.json is a copy for readers
         checkpoint.save(out / "checkpoints", runner, meta, keep=cfg.keep_checkpoints)
-        atomic_write_json(out / "metrics.json", {"rows": rows})
+        atomic_write_json(out / "metrics.json", {"model": model, "rows": rows})
 
     limit = jnp.int32(total)
     # training wall time so far (compile included; a resumed run continues its clock)

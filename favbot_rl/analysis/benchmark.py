@@ -40,7 +40,7 @@ BENCHMARK_GROUP = "benchmark"
 INTERFACE_FIELDS = ("action_mode", "duration_s", "observation", "modes_table")
 #: the row keys of leaderboard.json, in order
 ROW_KEYS = ("controller", "kind", "test_set", "episodes", "success", "mission_time_s",
-            "time_with_failures_s", "seeds")
+            "time_with_failures_s", "seeds", "model", "trained_on")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -157,7 +157,7 @@ test_set_env.__test__ = False   # not a pytest function
 
 def _summary(m: dict) -> dict:
     """The per-evaluation numbers kept (details.json) from an ``evaluate`` metrics dict."""
-    keep = ("success_rate", "mission_time_s", "time_with_failures_s", "energy_j", "cycles",
+    keep = ("model", "success_rate", "mission_time_s", "time_with_failures_s", "energy_j", "cycles",
             "search_cycles", "truncated", "cycle_cap_hit")
     return {k: m[k] for k in keep}
 
@@ -211,6 +211,7 @@ def run_unit(unit: dict) -> list[dict]:
             m = evaluate(ctrl, "set1", episodes, seed, env.scenario, env, max_cycles=shortest_cap(env))
             out.append({"row": unit["row"], "policy": name,
                         "train_seed": int(pol.info.get("train_seed", pol.cfg.seed)),
+                        "trained_on": pol.info.get("model"),
                         "test_set": ts.name, "metrics": _summary(m)})
     return out
 
@@ -247,6 +248,24 @@ def across_seeds(ms: list[dict]) -> dict:
             "time_with_failures_s": _stat(mean_ci([m["time_with_failures_s"]["mean"] for m in ms]))}
 
 
+def _one(values) -> str | None:
+    """The value every item shares, else the distinct values joined with ``+`` (never hidden)."""
+    vals = list(dict.fromkeys(v for v in values if v is not None))
+    return "+".join(vals) if vals else None
+
+
+def models_named(rows: list[dict]) -> dict:
+    """Per test set, the model its episodes ran on (``model``), and the models its learned
+    rows' policies were trained on (``trained_on``): what ``meta.json`` and the markdown name."""
+    out = {}
+    for r in rows:
+        d = out.setdefault(r["test_set"], {"model": [], "trained_on": []})
+        for key in ("model", "trained_on"):
+            if r[key] is not None and r[key] not in d[key]:
+                d[key].append(r[key])
+    return out
+
+
 def leaderboard_rows(cfg: BenchmarkConfig, results: list[dict]) -> list[dict]:
     """``leaderboard.json`` rows (``ROW_KEYS``), in config order: controllers then learned
     kinds, each on every test set in order."""
@@ -261,14 +280,17 @@ def leaderboard_rows(cfg: BenchmarkConfig, results: list[dict]) -> list[dict]:
             rows.append({"controller": spec.name, "kind": spec.kind, "test_set": ts.name,
                          "episodes": m["success_rate"]["n"], "success": _stat(m["success_rate"]),
                          "mission_time_s": _stat(m["mission_time_s"]),
-                         "time_with_failures_s": _stat(m["time_with_failures_s"]), "seeds": []})
+                         "time_with_failures_s": _stat(m["time_with_failures_s"]), "seeds": [],
+                         "model": m["model"], "trained_on": None})
     for k in learned:
         for ts in test_sets:
             rs = sorted(by[(k.name, ts.name)], key=lambda r: r["train_seed"])
             ms = [r["metrics"] for r in rs]
             rows.append({"controller": k.name, "kind": "learned", "test_set": ts.name,
                          "episodes": ms[0]["success_rate"]["n"], **across_seeds(ms),
-                         "seeds": [r["train_seed"] for r in rs]})
+                         "seeds": [r["train_seed"] for r in rs],
+                         "model": _one(m["model"] for m in ms),
+                         "trained_on": _one(r.get("trained_on") for r in rs)})
     return rows
 
 
@@ -299,7 +321,12 @@ def markdown(rows: list[dict], extra: dict, meta: dict, reference: str | None) -
     for ts in dict.fromkeys(r["test_set"] for r in rows):
         rs = [r for r in rows if r["test_set"] == ts]
         ref = next((r for r in rs if r["controller"] == reference), None)
-        lines += [f"## {ts}", "", "| controller | kind | seeds | success | mission time (s) | time with failures (s) "
+        named = models_named(rs)[ts]
+        stale = [m for m in named["trained_on"] if m not in named["model"]]
+        lines += [f"## {ts}", "", "Model " + ", ".join(f"`{m}`" for m in named["model"]) + "."
+                  + (" Learned rows trained on another model: " + ", ".join(f"`{m}`" for m in stale) + "."
+                     if stale else ""), "",
+                  "| controller | kind | seeds | success | mission time (s) | time with failures (s) "
                   "| vs ref | energy (J) | cycles |", "|---|---|---|---|---|---|---|---|---|"]
         for r in rs:
             t, t0 = r["time_with_failures_s"]["mean"], ref["time_with_failures_s"]["mean"] if ref else None
@@ -355,6 +382,7 @@ def run_benchmark(cfg: BenchmarkConfig, out: str | Path, jobs: int = 1, progress
     reference = next((n for n, k in kinds.items() if k == "tuned_table"), None)
     meta = {"episodes": cfg.episodes, "seed": cfg.seed, "config": to_dict(cfg), "jobs": jobs,
             "wall_s": time.perf_counter() - t0, "unit_wall_s": walls, "reference": reference,
+            "models": models_named(rows),
             "command": command or f"favbot-rl benchmark --out {out} --episodes {cfg.episodes} --seed {cfg.seed}"}
     atomic_write_json(out / "leaderboard.json", {"rows": rows})
     atomic_write_json(out / "details.json", {"results": results})

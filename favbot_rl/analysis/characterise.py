@@ -117,7 +117,8 @@ def make_sweep_fn(settings: SweepSettings, trials: int):
 
 def run_sweep(cfg: RobotConfig, trials: int = 16, seed: int = 0,
               settings: SweepSettings = SweepSettings()) -> dict:
-    """Run the sweep; returns the records (paper format) and the raw per-trial arrays."""
+    """Run the sweep; returns the records (paper format), the raw per-trial arrays and the
+    model swept (``dynamics.model_version``)."""
     if trials < 1:
         raise ValueError(f"trials must be >= 1, got {trials}")
     metrics, marks = make_sweep_fn(settings, trials)(jax.random.PRNGKey(seed), cfg.params())
@@ -127,7 +128,8 @@ def run_sweep(cfg: RobotConfig, trials: int = 16, seed: int = 0,
                 "v_l": float(mean[i, 2]), "omega": float(mean[i, 3]),
                 "v_std": float(std[i, 0]), "omega_std": float(std[i, 3])}
                for i, f in enumerate(FREQS_KHZ)]
-    return {"records": records, "metrics": metrics, "marks": marks, "settings": settings}
+    return {"records": records, "metrics": metrics, "marks": marks, "settings": settings,
+            "model": dynamics.model_version(cfg), "trials": trials, "seed": seed}
 
 
 def continuous_response(cfg: RobotConfig, step_khz: float = 0.01) -> list[dict]:

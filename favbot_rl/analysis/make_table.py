@@ -50,6 +50,13 @@ class TableRule:
             raise ValueError(f"search_direction must be cw, ccw or any, got {self.search_direction!r}")
 
 
+def sweep_model(path: str | Path) -> str | None:
+    """The model a ``favbot-rl sweep`` output was produced on (``None``: a sweep that names
+    none, e.g. a measured one or one from before sweeps recorded it)."""
+    path = Path(path)
+    return json.loads((path / "sweep.json" if path.is_dir() else path).read_text()).get("model")
+
+
 def load_sweep(path: str | Path) -> list[dict]:
     """The records of a ``favbot-rl sweep`` output (``sweep.json``, or its directory)."""
     path = Path(path)

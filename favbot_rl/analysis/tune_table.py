@@ -74,7 +74,8 @@ def tune_table(budget: int = 300, seed: int = 0, episodes: int = 200, val_seed: 
                tasks: Iterable[str] = ("static",), sets: Iterable[str] = (), controller: str = "table",
                derived_dir: str | Path | None = None, progress=None, freq_window: int = DEFAULT_FREQ_WINDOW,
                around: str = "set1") -> dict:
-    """Search the table; ``{"table": ActuationTable, "value": best objective, "trials": [...]}``.
+    """Search the table; ``{"table": ActuationTable, "value": best objective, "trials": [...],
+    "models": the model of each task's episodes, ...}``.
 
     ``sets``: ``KEY=VALUE`` overrides of every task (``envs.overrides``: ``env.robot=...``,
     ``robot.f0_scale=0.95``); ``controller``: ``table`` (CNN) or ``oracle`` (true classes);
@@ -95,9 +96,11 @@ def tune_table(budget: int = 300, seed: int = 0, episodes: int = 200, val_seed: 
     envs = [apply_overrides(load_task(t), None, sets, derived_dir)[0] for t in tasks]
     ctrl = make_controller(controller)
     caps = [shortest_cap(e) for e in envs]
+    models: list[str] = []     # per task, the model its episodes ran on (the same every trial)
 
     def objective_of(table: ActuationTable) -> tuple[float, list[dict]]:
         ms = [evaluate(ctrl, table, episodes, val_seed, e.scenario, e, max_cycles=c) for e, c in zip(envs, caps)]
+        models[:] = [m["model"] for m in ms]
         per = [{"success": m["success_rate"]["mean"], "time_with_failures_s": m["time_with_failures_s"]["mean"],
                 "mission_time_s": m["mission_time_s"]["mean"]} for m in ms]
         return sum(p["time_with_failures_s"] for p in per) / len(per), per
@@ -129,7 +132,7 @@ def tune_table(budget: int = 300, seed: int = 0, episodes: int = 200, val_seed: 
     study.optimize(objective, n_trials=budget, gc_after_trial=False)
     best = study.best_trial
     return {"table": _table_of(best.params), "value": best.value, "best_trial": best.number,
-            "trials": records, "tasks": tasks, "sets": sets, "episodes": episodes, "val_seed": val_seed,
+            "trials": records, "tasks": tasks, "models": models, "sets": sets, "episodes": episodes, "val_seed": val_seed,
             "seed": seed, "budget": budget, "controller": controller, "freq_ranges": ranges,
             "around": around, "freq_window": freq_window,
             "envs": [dataclasses.asdict(e) for e in envs]}

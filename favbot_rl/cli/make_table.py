@@ -34,11 +34,12 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from favbot_rl.analysis.make_table import TableRule, load_sweep, save_table, table_from_sweep
+    from favbot_rl.analysis.make_table import TableRule, load_sweep, save_table, sweep_model, table_from_sweep
 
     rule = TableRule(args.straight_min_radius, args.turn_speed_fraction, args.search_max_radius,
                      args.search_direction, args.durations)
     table = table_from_sweep(load_sweep(args.sweep), rule)
+    model = sweep_model(args.sweep)
     from favbot_rl.io import check_out_file
     check_out_file(args.out)
     cmd = (f"favbot-rl make-table --sweep {args.sweep} --out {args.out} --straight-min-radius "
@@ -48,7 +49,8 @@ def run(args) -> int:
     save_table(table, args.out, "Actuation table from a characterisation sweep (favbot_rl.analysis.make_table):\n"
                "STRAIGHT fastest forward with a large turning radius, LEFT / RIGHT fastest CCW / CW turn\n"
                "with a forward-speed floor, SEARCH fastest turn in place; durations of "
-               f"{rule.durations}.\nGenerated, do not edit: {cmd}")
+               f"{rule.durations}.\n" + (f"Model: {model}.\n" if model else "")
+               + f"Generated, do not edit: {cmd}")
     print("make-table: " + ", ".join(f"{m.upper()} {v['freq_khz']} kHz / {v['duration_s']:g} s"
                                      for m, v in table.to_dict().items()) + f" -> {args.out}")
     return 0

@@ -28,7 +28,8 @@ def register(sub) -> None:
 def write_outputs(result: dict, out: Path, plots: bool = True) -> None:
     from favbot_rl.io import atomic_write_json, atomic_write_text
     records = result["records"]
-    atomic_write_json(out / "sweep.json", {"records": records})
+    atomic_write_json(out / "sweep.json", {"model": result["model"], "trials": result["trials"],
+                                           "seed": result["seed"], "records": records})
     atomic_write_text(out / "sweep.csv", _table(records))
     if plots:
         from favbot_rl.analysis.plots import sweep as sweep_plots

@@ -73,6 +73,7 @@ def run(args) -> int:
                f"objective the mean time with failures counted at the time limit on {args.episodes} validation episodes (seed {args.val_seed}) of "
                f"{', '.join(tasks)}.\nBest: trial {res['best_trial']}, {res['value']:.2f} s "
                f"(success {successes}).\n"
+               f"Model: {', '.join(dict.fromkeys(res['models']))}.\n"
                f"Generated, do not edit: {cmd}")
     trials_path = args.out.with_suffix(".trials.json")
     atomic_write_json(trials_path, {k: v for k, v in res.items() if k != "table"} |

@@ -34,6 +34,13 @@ def _pool_robot(entry: str):
     return robot.replace(name=f"{robot.name}:{substrate}", substrate=substrate) if substrate else robot
 
 
+def robot_configs(cfg: EnvConfig, robot=None) -> tuple:
+    """The ``RobotConfig``s an env config draws from: ``robot``, then ``robot_pool``'s (what
+    ``FavbotEnv.robot_cfgs`` holds and ``dynamics.model_version`` names), without building an
+    env; ``robot``: a ``RobotConfig`` standing for ``cfg.robot`` (one not written yet)."""
+    return (load_robot(cfg.robot) if robot is None else robot,) + tuple(_pool_robot(r) for r in cfg.pool_robots())
+
+
 def hit_caps(num_envs: int) -> tuple[int, ...]:
     """Compacted batch sizes of ``FavbotEnv.transition_batch``'s swept-path test: 1/32, 1/8
     and 1/4 of the envs (random actions bring about 1 % of the drives near the star, the
@@ -121,8 +128,8 @@ class FavbotEnv(Env):
 
     def __init__(self, cfg: EnvConfig = EnvConfig(), generator: Generator | None = None):
         self.cfg = cfg
-        self.robot_cfg = load_robot(cfg.robot)
-        self.robot_cfgs = (self.robot_cfg,) + tuple(_pool_robot(r) for r in cfg.pool_robots())
+        self.robot_cfgs = robot_configs(cfg)
+        self.robot_cfg = self.robot_cfgs[0]
         if len({len(r.modes) for r in self.robot_cfgs}) > 1:
             raise ConfigError(f"env.robot_pool: every robot needs the same number of modes; got "
                               f"{ {r.name: len(r.modes) for r in self.robot_cfgs} }")

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import jax
 import jax.numpy as jnp
@@ -19,6 +20,8 @@ from favbot_rl.analysis.evaluate import evaluate
 from favbot_rl.config import ConfigError
 from favbot_rl.control.learned import greedy_env_action
 from favbot_rl.control.table import Controller, oracle_classify
+from favbot_rl.envs.core import FavbotEnv
+from favbot_rl.physics.dynamics import model_version
 
 
 def close(a, b, tol=1e-5):
@@ -225,7 +228,7 @@ def _tree_equal(a, b) -> bool:
 
 
 @pytest.mark.slow
-def test_same_seed_same_run_and_exact_resume(easy, tmp_path):
+def test_same_seed_same_run_and_exact_resume(easy, tmp_path, monkeypatch):
     cfg, env_cfg, trainer = easy
     kw = dict(progress=False, trainer=trainer)
     straight, rows = ppo.train_loop(cfg, env_cfg, tmp_path / "a", max_chunks=2, **kw)
@@ -242,6 +245,13 @@ def test_same_seed_same_run_and_exact_resume(easy, tmp_path):
     assert [r["update"] for r in rows_c] == list(range(1, 9))
     assert json.loads((tmp_path / "c" / "metrics.json").read_text())["rows"][-1]["update"] == 8
     assert rows_c[-1]["loss/total"] == rows[-1]["loss/total"]
+    # the run names the model it trained on; resuming it on another model is refused
+    today = model_version(*FavbotEnv(env_cfg).robot_cfgs)
+    assert json.loads((tmp_path / "c" / "metrics.json").read_text())["model"] == today
+    monkeypatch.setattr(ppo, "model_version", lambda *robots: "dynamics-2/favbot@0000000000")
+    with pytest.raises(checkpoint.CheckpointError, match=f"trained on the model {re.escape(today)}, today's "
+                                                         "is dynamics-2/favbot@0000000000"):
+        ppo.train_loop(cfg, env_cfg, tmp_path / "c", resume=True, max_chunks=1, **kw)
     # a different seed is a different run (the equality above can fail)
     other = trainer.init(jax.random.PRNGKey(cfg.seed + 1))
     assert not _tree_equal(other.params, trainer.init(jax.random.PRNGKey(cfg.seed)).params)

@@ -120,6 +120,29 @@ def test_tiny_run_failure_recorded_and_resume(tmp_path, capsys, monkeypatch):
     assert cli.main(["ablate", str(path), "--out", str(out)]) == 1
     assert "1 already done, running 1" in capsys.readouterr().out
     assert (ok / "metrics.json").stat().st_mtime_ns == mtime
+    # a cell done on another model (the robot refitted since) is stale: it runs again
+    m_ok = json.loads((ok / "metrics.json").read_text())
+    (ok / "metrics.json").write_text(json.dumps({**m_ok, "model": "dynamics-2/favbot@0000000000"}))
+    assert cli.main(["ablate", str(path), "--out", str(out)]) == 1
+    assert "0 already done (1 more done on another model: rerun), running 2" in capsys.readouterr().out
+    m_new = json.loads((ok / "metrics.json").read_text())
+    assert m_new["model"] == m_ok["model"] and m_new["success_rate"] == m_ok["success_rate"]
+
+
+def test_training_run_name_hashes_the_model(monkeypatch):
+    """Two cells training the same recipe on a robot of the same name but other params (a
+    refit) must not share a run: the run name hashes the training env's model."""
+    import importlib
+
+    from favbot_rl.analysis.ablate.cells import training_run
+
+    rs = importlib.import_module("favbot_rl.analysis.ablate.resolve")   # the module, not the function
+    cell = next(c for c in expand(load_grid("configs/ablations/robustness.yaml"))
+                if c.settings.get("controller") == "ppo")
+    a = training_run(cell)
+    monkeypatch.setattr(rs, "env_model", lambda env, derived=(): "dynamics-2/favbot@0000000000")
+    b = training_run(cell)
+    assert a != b and a.split("_")[0] == b.split("_")[0]
 
 
 @pytest.mark.slow

@@ -13,6 +13,8 @@ import pytest
 from favbot_rl import cli
 from favbot_rl.analysis.ablate import parse_grid, run_grid
 from favbot_rl.config import resolve_path
+from favbot_rl.physics.dynamics import model_version
+from favbot_rl.physics.params import load_robot
 
 
 @pytest.fixture
@@ -39,7 +41,7 @@ def test_ray_local_instance_runs_resumes_and_records_failure(tmp_path, ray_tmpdi
     robot.unlink()          # valid when the grid loaded; missing when its worker runs it
     out = tmp_path / "out"
     fake = {"episodes": 8, "seed": 7, "success_rate": {"mean": 0.5}, "mission_time_s": {"mean": 40.0},
-            "energy_j": {"mean": 30.0}}
+            "energy_j": {"mean": 30.0}, "model": model_version(load_robot("favbot"))}   # done on today's model
     (out / "cells" / "000_done_seed=7").mkdir(parents=True)
     (out / "cells" / "000_done_seed=7" / "metrics.json").write_text(json.dumps(fake))
     logs = []

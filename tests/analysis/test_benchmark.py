@@ -12,10 +12,12 @@ from favbot_rl import cli
 from favbot_rl.actuation import N_DURATION, N_FREQ
 from favbot_rl.analysis.benchmark import KINDS, ROW_KEYS, TestSet, expand, load_benchmark, test_set_env
 from favbot_rl.analysis.evaluate import evaluate
+from favbot_rl.control.learned import load_policy
 from favbot_rl.control.registry import make_controller
 from favbot_rl.envs.config import EnvConfig
 from favbot_rl.envs.core import FavbotEnv
 from favbot_rl.envs.registration import BENCHMARK_TASKS, register_envs
+from favbot_rl.physics.dynamics import model_version
 
 register_envs()
 TEST_SET_NAMES = {"in_distribution", "far", "other_side", "in_view", "moving", "f0_-5", "f0_+5",
@@ -112,6 +114,16 @@ def test_benchmark_schema_and_same_seed_same_file(tmp_path):
     assert set1["time_with_failures_s"]["mean"] == pytest.approx(m["time_with_failures_s"]["mean"])
     md = (a / "leaderboard.md").read_text()
     assert "## in_distribution" in md and "## f0_-5" in md and "favbot-rl benchmark" in md
+    # every row names the model its episodes ran on; learned rows, the one their policies were trained on
+    nominal = model_version(*FavbotEnv(env).robot_cfgs)
+    assert set1["model"] == m["model"] == nominal and set1["trained_on"] is None
+    shifted = next(r for r in rows if r["test_set"] == "f0_-5")["model"]
+    assert shifted != nominal and shifted.startswith("dynamics-")
+    trained = {load_policy(p).info["model"] for p in ("ppo-freq", "ppo-freq-seed1")}
+    assert len(trained) == 1 and {r["trained_on"] for r in learned} == trained
+    meta = json.loads((a / "meta.json").read_text())
+    assert meta["models"]["in_distribution"] == {"model": [nominal], "trained_on": list(trained)}
+    assert f"Model `{nominal}`." in md
     # another seed: other episodes
     assert cli.main(["benchmark", "--config", str(cfg), "--out", str(tmp_path / "c"), "--seed", "12",
                      "--controller", "set1", "--test-set", "in_distribution"]) == 0

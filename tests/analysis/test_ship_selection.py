@@ -33,3 +33,24 @@ def test_the_floor_first_then_time(sp):
 def test_equal_times_keep_the_earliest(sp):
     rows = _rows((1.0, 50.0), (1.0, 50.0))
     assert sp.pick(rows)["checkpoint"] == "ckpt_00000000"
+
+
+def test_a_finished_run_is_reused_only_on_the_model_it_trained_on(sp, tmp_path):
+    """A run trained before the robot was refitted must not be shipped as today's policy."""
+    import json
+    import re
+
+    from favbot_rl.config import save
+    from favbot_rl.envs.config import EnvConfig
+    from favbot_rl.envs.core import FavbotEnv
+    from favbot_rl.physics.dynamics import model_version
+
+    save(EnvConfig(), tmp_path / "env_config.yaml")
+    today = model_version(*FavbotEnv(EnvConfig()).robot_cfgs)
+    (tmp_path / "metrics.json").write_text(json.dumps({"model": today, "rows": []}))
+    sp.check_run_model(tmp_path)
+    for trained, shown in (("dynamics-2/favbot@0000000000", "dynamics-2/favbot@0000000000"),
+                           (None, "(none recorded)")):
+        (tmp_path / "metrics.json").write_text(json.dumps({"model": trained, "rows": []}))
+        with pytest.raises(SystemExit, match=f"trained on the model {re.escape(shown)}, today's is dynamics-2/favbot@"):
+            sp.check_run_model(tmp_path)

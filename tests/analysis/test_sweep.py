@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from favbot_rl.analysis.characterise import run_sweep
+from favbot_rl.physics.dynamics import model_version
 from favbot_rl.physics.params import load_robot
 
 DEAD = [f for f in range(1, 101) if 13 <= f <= 34 or 36 <= f <= 55 or f >= 63]
@@ -83,6 +84,7 @@ def test_sweep_cli_writes_json_csv_and_figures(tmp_path):
     from favbot_rl.cli import main
     assert main(["sweep", "--out", str(tmp_path), "--trials", "2", "--seed", "1"]) == 0
     data = json.loads((tmp_path / "sweep.json").read_text())
+    assert data["model"] == model_version(load_robot("favbot")) and (data["trials"], data["seed"]) == (2, 1)
     assert [r["freq_khz"] for r in data["records"]] == list(range(1, 101))
     assert set(data["records"][0]) == {"freq_khz", "v", "v_t", "v_l", "omega", "v_std", "omega_std"}
     assert (tmp_path / "sweep.csv").read_text().splitlines()[0].startswith("freq_khz,v,v_t,v_l,omega")

@@ -49,14 +49,19 @@ def test_make_table_cli_writes_a_loadable_table(tmp_path):
     table = load_table(out)
     assert table.straight.freq_khz == 3 and table.search.freq_khz == 30
     assert "Generated, do not edit: favbot-rl make-table" in out.read_text()
+    assert "Model:" not in out.read_text()      # a sweep naming no model (a measured one)
 
 
 def test_make_table_on_a_simulated_sweep(tmp_path):
     """On the simulated robot's own sweep the rule finds a table whatever the fit: STRAIGHT
     moves forward, LEFT / RIGHT turn CCW / CW, SEARCH turns clockwise."""
     assert cli.main(["sweep", "--out", str(tmp_path), "--trials", "2", "--no-plots"]) == 0
-    recs = {r["freq_khz"]: r for r in json.loads((tmp_path / "sweep.json").read_text())["records"]}
+    data = json.loads((tmp_path / "sweep.json").read_text())
+    recs = {r["freq_khz"]: r for r in data["records"]}
     table = table_from_sweep(list(recs.values()))
+    out = tmp_path / "t.yaml"     # the table names the model of the sweep it came from
+    assert cli.main(["make-table", "--sweep", str(tmp_path), "--out", str(out)]) == 0
+    assert load_table(out) == table and f"Model: {data['model']}." in out.read_text()
     assert recs[table.straight.freq_khz]["v_t"] > 0
     assert recs[table.left.freq_khz]["omega"] > 0 > recs[table.right.freq_khz]["omega"]
     assert recs[table.search.freq_khz]["omega"] < 0
@@ -96,6 +101,8 @@ def test_tune_table_is_deterministic_and_writes_a_valid_table(tmp_path):
     assert cli.main(["evaluate", "--actuation", str(a), "--episodes", "8", "--out", str(tmp_path / "ev")]) == 0
     m = json.loads((tmp_path / "ev" / "metrics.json").read_text())
     assert m["actuation"] == ta.to_dict()
+    # the table and its trials name the model they were tuned on: the episodes' own
+    assert ra["models"] == [m["model"]] and f"Model: {m['model']}." in a.read_text()
 
 
 def test_tune_table_rejects_a_bad_budget(tmp_path, capsys):

@@ -27,7 +27,7 @@ from pathlib import Path
 
 from favbot_rl.agents import ppo
 from favbot_rl.analysis.ablate.grid import Cell, flatten_settings
-from favbot_rl.analysis.ablate.resolve import resolve
+from favbot_rl.analysis.ablate.resolve import env_model, resolve
 from favbot_rl.analysis.evaluate import evaluate
 from favbot_rl.config import save
 from favbot_rl.control.learned import policy_controller
@@ -125,6 +125,20 @@ def run_cell(cell: Cell, out: str | Path) -> dict:
         atomic_write_text(d / "error.txt", f"{error}\n\n{traceback.format_exc()}")
         return {"id": cell.id, "status": "failed", "error": error, "config": config,
                 "traceback": traceback.format_exc()}
+
+
+def cell_state(cell: Cell, out: str | Path) -> str:
+    """``done`` (its ``metrics.json`` names the model the cell's evaluation runs on today),
+    ``stale`` (it names another: a robot refitted since, or the dynamics revised) or ``todo``."""
+    path = Path(out) / "cells" / cell.id / "metrics.json"
+    if not path.exists():
+        return "todo"
+    try:
+        r = resolve(flatten_settings(cell.settings), cell.seed)
+        today = env_model(r.env, r.derived)
+    except (ValueError, OSError):   # a cell that no longer resolves runs again (and records why)
+        return "stale"
+    return "done" if json.loads(path.read_text()).get("model") == today else "stale"
 
 
 def training_run(cell: Cell) -> str | None:

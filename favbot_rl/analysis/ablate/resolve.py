@@ -112,6 +112,18 @@ class Resolved:
         return dataclasses.replace(self, env=env, train_env=train_env)
 
 
+def env_model(env, derived=()) -> str:
+    """The model (``dynamics.model_version``) an env config's episodes run on, its derived
+    robot (a placeholder until written) taken from ``derived``: a cell's done only if its
+    ``metrics.json`` names it, and a training run's name hashes it (a refitted robot of the
+    same name trains afresh)."""
+    from favbot_rl.envs.core import robot_configs
+    from favbot_rl.physics.dynamics import model_version
+
+    stand_in = next((d.cfg for d in derived if d.kind == "robot" and env.robot == d.placeholder), None)
+    return model_version(*robot_configs(env, stand_in))
+
+
 def _hash(obj) -> str:
     return hashlib.sha256(json.dumps(obj, sort_keys=True).encode()).hexdigest()[:10]
 
@@ -315,7 +327,7 @@ def resolve(flat: Mapping[str, Any], seed: int = 0, out: str | Path | None = Non
         train_env = train_env.replace(scenario=_merge_scenario(train_env.scenario, t_sc,
                                                                "train.env.scenario"))
         _check_refs(train_env, "train.env")
-        key = _hash({"ppo": to_dict(ppo), "env": to_dict(train_env)})
+        key = _hash({"ppo": to_dict(ppo), "env": to_dict(train_env), "model": env_model(train_env, derived)})
         run_name = f"{Path(nested['train']['config']).stem}_seed={seed}_{key}"
     if controller in ("table", "oracle"):
         table = load_table_checked(plain["actuation"], plain["table_scale"])

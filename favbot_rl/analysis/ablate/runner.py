@@ -6,7 +6,7 @@ import concurrent.futures as cf
 import multiprocessing
 from pathlib import Path
 
-from favbot_rl.analysis.ablate.cells import log_result, record_failure, run_cell, training_run
+from favbot_rl.analysis.ablate.cells import cell_state, log_result, record_failure, run_cell, training_run
 from favbot_rl.analysis.ablate.grid import Cell, Grid, expand
 from favbot_rl.analysis.ablate.ray_backend import run_cells_ray
 from favbot_rl.analysis.ablate.summary import write_summary
@@ -29,7 +29,8 @@ def order_cells(cells: list[Cell]) -> list[Cell]:
 def run_grid(grid: Grid, out: str | Path, jobs: int | None = 1, log=print, *,
              address: str | None = None, cpus_per_cell: float = 1.0,
              gpus_per_cell: float = 0.0) -> dict:
-    """Run every unfinished cell (``metrics.json`` missing), then ``write_summary``.
+    """Run every unfinished cell (``metrics.json`` missing, or naming another model than the
+    one the cell runs on today: ``cells.cell_state``), then ``write_summary``.
 
     Without ``address``: in this process (``jobs`` 1 or None) or a ``ProcessPoolExecutor``
     of ``jobs`` ``spawn`` processes. With ``address`` (``local``, ``auto``, ``HOST:PORT``,
@@ -39,10 +40,14 @@ def run_grid(grid: Grid, out: str | Path, jobs: int | None = 1, log=print, *,
         raise ValueError(f"jobs must be an integer >= 1, got {jobs!r}")
     out = Path(out).resolve()
     cells = expand(grid)
-    todo = order_cells([c for c in cells if not (out / "cells" / c.id / "metrics.json").exists()])
+    states = [cell_state(c, out) for c in cells]
+    todo = order_cells([c for c, st in zip(cells, states) if st != "done"])
     how = (f"Ray tasks at {address!r}" if address is not None else
            "in-process" if (jobs or 1) == 1 else f"{jobs} spawn workers")
-    log(f"{len(cells)} cells, {len(cells) - len(todo)} already done, running {len(todo)} ({how})")
+    stale = states.count("stale")
+    log(f"{len(cells)} cells, {len(cells) - len(todo)} already done"
+        + (f" ({stale} more done on another model: rerun)" if stale else "")
+        + f", running {len(todo)} ({how})")
     if address is not None:
         if todo:
             run_cells_ray(todo, out, address, jobs=jobs, cpus_per_cell=cpus_per_cell,
