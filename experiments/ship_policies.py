@@ -125,6 +125,8 @@ def ship_sb3(kind: str, seed: int, runs: Path) -> dict:
     target = int(extra[extra.index("--timesteps") + 1])
     done = saved_config(run) is not None and (run / "sb3" / "manifest.json").exists() \
         and verify_run(run)["step"] >= target
+    if done:
+        check_run_model(run, sb3=True)
     if not done:
         t0 = time.perf_counter()
         if cli(["train", *extra, "--seed", str(seed), "--out", str(run)]) != 0:
@@ -152,17 +154,19 @@ def ship_sb3(kind: str, seed: int, runs: Path) -> dict:
     return info
 
 
-def check_run_model(run: Path) -> None:
-    """A finished run is reused only if it trained on today's model (its ``metrics.json``
-    names it): otherwise the shipped policy would be one trained on another robot."""
+def check_run_model(run: Path, sb3: bool = False) -> None:
+    """A finished run is reused only if it trained on today's model (its ``metrics.json``, or
+    for an SB3 run its ``model.json``, names it): otherwise the shipped policy would be one
+    trained on another robot."""
     import json
 
+    from favbot_rl.agents.sb3_train import run_model
     from favbot_rl.config import load
     from favbot_rl.envs.config import EnvConfig
     from favbot_rl.envs.core import robot_configs
     from favbot_rl.physics.dynamics import model_version
 
-    trained = json.loads((run / "metrics.json").read_text()).get("model")
+    trained = run_model(run) if sb3 else json.loads((run / "metrics.json").read_text()).get("model")
     today = model_version(*robot_configs(load(EnvConfig, run / "env_config.yaml", "env")))
     if trained != today:
         raise SystemExit(f"{run}: trained on the model {trained or '(none recorded)'}, today's is {today}: "

@@ -31,6 +31,7 @@ reproducible but not bit-identical to an uninterrupted one.
 from __future__ import annotations
 
 import dataclasses
+import json
 from pathlib import Path
 from typing import Literal
 
@@ -39,7 +40,10 @@ from favbot_rl.agents.sb3_checkpoint import (  # noqa: F401 (the run format, re-
     MODEL_DIR, MODEL_FILE, PICKLED_FILES, UnsafeRunError, restore, save_model, verify_run)
 from favbot_rl.config import ConfigError, load, save
 from favbot_rl.envs.config import EnvConfig, ScenarioConfig
+from favbot_rl.envs.core import robot_configs
 from favbot_rl.envs.registration import BENCHMARK_TASKS, ENV_CONFIGS
+from favbot_rl.io import atomic_write_json
+from favbot_rl.physics.dynamics import model_version
 
 SB3_ALGOS = ("ppo-sb3", "dqn-sb3")
 #: env ids each algorithm trains on (DQN needs a single Discrete action: the flat variant;
@@ -248,9 +252,18 @@ def train(cfg: SB3Config, out: str | Path, resume: bool = False, tensorboard: bo
     out = Path(out)
     torch.set_num_threads(min(cfg.torch_threads, 2))
     env_cfg = resolve_env_config(cfg)
+    model_name = model_version(*robot_configs(env_cfg))
+    if resume:
+        verify_run(out)           # a pickle folder or a tampered file: refused first, saying so
+    trained_on = run_model(out) if resume else None
+    if resume and trained_on != model_name:
+        raise UnsafeRunError(f"{out}: trained on the model {trained_on or '(none recorded)'}, today's is "
+                             f"{model_name} (a robot refitted or the dynamics revised since): resuming "
+                             f"would train one policy on two robots; train afresh into another --out")
     out.mkdir(parents=True, exist_ok=True)
     save(cfg, out / "config.yaml")
     save(env_cfg, out / "env_config.yaml")
+    atomic_write_json(out / "model.json", {"model": model_name})
     venv = make_venv(cfg, env_cfg)
     tb = str(out / "tb") if tensorboard else None
     if resume:
@@ -267,6 +280,13 @@ def train(cfg: SB3Config, out: str | Path, resume: bool = False, tensorboard: bo
     save_model(model, out, cfg)
     venv.close()
     return model
+
+
+def run_model(run_dir: str | Path) -> str | None:
+    """The model an SB3 run trained on (its ``model.json``; ``None`` for a run from before
+    runs recorded it)."""
+    path = Path(run_dir) / "model.json"
+    return json.loads(path.read_text())["model"] if path.exists() else None
 
 
 def saved_config(run_dir: str | Path) -> SB3Config | None:

@@ -7,6 +7,7 @@ process (alone, this file spends ~35 s of its ~44 s compiling the two envs).
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -16,6 +17,8 @@ from favbot_rl.agents import sb3_train
 from favbot_rl.agents.sb3_train import SB3Config, load_sb3_config
 from favbot_rl.cli import main
 from favbot_rl.config import ConfigError, save
+from favbot_rl.envs.core import FavbotEnv
+from favbot_rl.physics.dynamics import model_version
 
 th.set_num_threads(1)
 
@@ -62,7 +65,7 @@ def test_cli_errors_message(tmp_path, capsys):
 
 
 @pytest.mark.slow
-def test_ppo_seeded_resume_and_cli(tmp_path):
+def test_ppo_seeded_resume_and_cli(tmp_path, capsys):
     cfg = load_sb3_config("ppo_sb3", **TINY)
     a = sb3_train.train(cfg, tmp_path / "a", tensorboard=True, progress=False)
     b = sb3_train.train(cfg, tmp_path / "b", tensorboard=False, progress=False)
@@ -92,6 +95,14 @@ def test_ppo_seeded_resume_and_cli(tmp_path):
     assert main(["train", "--resume", str(tmp_path / "b"), "--timesteps", "256", "--no-progress",
                  "--no-tensorboard"]) == 0
     assert same(params(resumed), params(sb3_train.load_model(cfg, tmp_path / "b", sb3_train.make_venv(cfg))))
+    # the run names the model it trained on; a resume on another model is refused, one line
+    assert json.loads((run / "model.json").read_text())["model"] == model_version(
+        *FavbotEnv(sb3_train.resolve_env_config(cfg)).robot_cfgs)
+    (tmp_path / "b" / "model.json").write_text(json.dumps({"model": "dynamics-2/favbot@0000000000"}))
+    capsys.readouterr()
+    assert main(["train", "--resume", str(tmp_path / "b"), "--timesteps", "384", "--no-progress",
+                 "--no-tensorboard"]) == 2
+    assert "trained on the model dynamics-2/favbot@0000000000, today's is" in capsys.readouterr().err
     # resume / out mistakes
     assert main(["train", "--resume", str(run), "--seed", "5"]) == 2
     assert main(["train", "--resume", str(run), "--algo", "dqn-sb3"]) == 2
