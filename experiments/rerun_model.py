@@ -199,8 +199,10 @@ def steps() -> list[Step]:
     for kind, config, seeds in ADAPTIVE_RUNS:
         for s in seeds:
             run = f"{adaptive_runs}/{kind}-seed{s}"
+            killed = (ROOT / run / "checkpoints" / "latest.json").exists()   # a run cut short continues
             out.append(Step(f"run:{kind}-seed{s}",
-                            ([*CLI, "train", "--config", config, "--seed", str(s), "--out", run],),
+                            ([*CLI, "train", "--resume", run] if killed else
+                             [*CLI, "train", "--config", config, "--seed", str(s), "--out", run],),
                             (Run(run),), minutes=12))
     policies = ("policy:",)
     bench = "experiments/results/benchmark"

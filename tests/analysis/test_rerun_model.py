@@ -92,3 +92,13 @@ def test_cli_status_and_a_bad_step_name(rm, capsys):
         rm.main(["--only", "policy:ppo-mars"])
     err = capsys.readouterr().err
     assert "no step 'policy:ppo-mars'" in err and "policy:ppo-freq-duration" in err
+
+
+def test_a_training_run_cut_short_resumes(rm, tmp_path, monkeypatch):
+    monkeypatch.setattr(rm, "ROOT", tmp_path)
+    run = tmp_path / "runs" / "adaptive" / rm.model_hash() / "ppo-adaptive-seed1"
+    (run / "checkpoints").mkdir(parents=True)
+    (run / "checkpoints" / "latest.json").write_text("{}")
+    by = {s.name: s for s in rm.steps()}
+    assert by["run:ppo-adaptive-seed1"].commands[0][-2:] == ["--resume", str(run.relative_to(tmp_path))]
+    assert "--config" in by["run:ppo-adaptive-seed0"].commands[0]
