@@ -24,6 +24,7 @@ observation: null
 action_mode: null
 modes_table: null
 robot_pool: null
+sets: []
 seed: 1
 total_timesteps: 2457600
 num_envs: 256
@@ -46,6 +47,7 @@ channels:
 hidden: 64
 recurrent: false
 gru_size: 64
+gru_prev_action: false
 updates_per_chunk: 10
 checkpoint_every: 1
 keep_checkpoints: 30
