@@ -34,6 +34,8 @@ from favbot_rl.config import ConfigError, deep_merge, from_dict, load, save, set
 from favbot_rl.control.learned import POLICY_ROOT, _load_configs, shipped_policies
 from favbot_rl.control.table import table_actions
 from favbot_rl.envs.config import EnvConfig, ScenarioConfig
+from favbot_rl.envs.core import robot_configs
+from favbot_rl.physics.dynamics import model_version
 from favbot_rl.physics.params import SUBSTRATES, RobotConfig, load_robot, shift_resonances
 
 #: dotted-key roots whose values may be nested mappings (flattened to dotted keys)
@@ -117,9 +119,6 @@ def env_model(env, derived=()) -> str:
     robot (a placeholder until written) taken from ``derived``: a cell's done only if its
     ``metrics.json`` names it, and a training run's name hashes it (a refitted robot of the
     same name trains afresh)."""
-    from favbot_rl.envs.core import robot_configs
-    from favbot_rl.physics.dynamics import model_version
-
     stand_in = next((d.cfg for d in derived if d.kind == "robot" and env.robot == d.placeholder), None)
     return model_version(*robot_configs(env, stand_in))
 
