@@ -348,13 +348,12 @@ def main(argv=None) -> int:
         failed = [s.name for s in todo if state[s.name] != "current"]
         print("all current" if not failed else f"not current: {', '.join(failed)}")
         return 1 if failed else 0
-    stale = 0
+    states = {s.name: s.state() for s in todo}      # once each: a grid probe resolves every cell
     for s in todo:
-        st = s.state()
-        stale += st != "current"
-        print(f"{st:>8}  {s.name:<34} ~{s.minutes:>4g} min  " + "; ".join(map(str, s.probes)))
-    print(f"{stale} of {len(todo)} steps not current"
-          + (f" (~{sum(s.minutes for s in todo if s.state() != 'current'):g} min)" if stale else ""))
+        print(f"{states[s.name]:>8}  {s.name:<34} ~{s.minutes:>4g} min  " + "; ".join(map(str, s.probes)))
+    behind = [s for s in todo if states[s.name] != "current"]
+    print(f"{len(behind)} of {len(todo)} steps not current"
+          + (f" (~{sum(s.minutes for s in behind):g} min)" if behind else ""))
     return 0
 
 
