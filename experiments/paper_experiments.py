@@ -97,6 +97,24 @@ def _vs(a: dict, b: dict) -> str:
     return "above" if a["mean"] > b["mean"] else "below"
 
 
+def _overcorrection_verdict(s1: dict, s2: dict) -> str:
+    """The closing sentence of Experiment 2, from Set 2's success and SEARCH cycles against
+    Set 1's (by their CIs): what the over-correction costs on this model, if anything."""
+    fails_more = _vs(s2["success_rate"], s1["success_rate"]) == "below"
+    searches_more = _vs(s2["search_cycles"], s1["search_cycles"]) == "above"
+    if fails_more and searches_more:
+        return ("So the over-correction costs Set 2 the star more often: it succeeds less and "
+                "searches more, the paper's risk of oscillation and missed detection.")
+    if fails_more:
+        return ("So the over-correction costs Set 2 success (the paper's risk of oscillation), "
+                "though not through more SEARCH cycles.")
+    if searches_more:
+        return ("So the over-correction makes Set 2 lose the star more often (more SEARCH "
+                "cycles), without a measurable cost in success.")
+    return ("So the over-correction shows in the reversals, but on this model it does not make "
+            "Set 2 lose the star more often or succeed less than Set 1.")
+
+
 def write_summary(res: dict, out: Path) -> None:
     rows = []
     for scen in ("static", "moving"):
@@ -154,7 +172,7 @@ other, while a Set 1 turn only nudges it. Against Set 1 on the same worlds, Set 
 {_vs(s2['success_rate'], s1['success_rate'])} Set 1's ({_f(s2['success_rate'], 3)} vs {_f(s1['success_rate'], 3)}),
 its mission time {_vs(s2['mission_time_s'], s1['mission_time_s'])} ({_f(s2['mission_time_s'])} vs {_f(s1['mission_time_s'])} s)
 and its SEARCH cycles {_vs(s2['search_cycles'], s1['search_cycles'])} ({_f(s2['search_cycles'])} vs {_f(s1['search_cycles'])}).
-{"So the over-correction costs Set 2 the star more often: the paper's risk of oscillation and missed detection." if _vs(s2['search_cycles'], s1['search_cycles']) == "above" else "So the over-correction shows in the reversals, but on this model it does not make Set 2 lose the star more often than Set 1."}
+{_overcorrection_verdict(s1, s2)}
 
 ## Experiment 3: moving target
 See the moving rows above and `fig10c_moving.png`.
@@ -182,7 +200,16 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--plot-episodes", type=int, default=16, help="episodes of the recorded runs")
     ap.add_argument("--out", type=Path, default=ROOT / "results")
+    ap.add_argument("--summary-only", action="store_true",
+                    help="rewrite OUT/paper.md from OUT/paper.json without running anything")
     args = ap.parse_args()
+    if args.summary_only:
+        src = args.out / "paper.json"
+        if not src.is_file():
+            raise SystemExit(f"--summary-only: {src} does not exist; run without --summary-only first")
+        write_summary(json.loads(src.read_text()), args.out)
+        print(f"wrote {args.out / 'paper.md'} from {src}")
+        return
     t0 = time.perf_counter()
     env_cfg = EnvConfig()
     res = {"episodes": args.episodes, "seed": args.seed,
