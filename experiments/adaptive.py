@@ -54,12 +54,31 @@ ROBOTS = {"nominal": (), "f0_-10": ("robot.f0_scale=0.90",), "f0_+10": ("robot.f
 SWEEP_SEED = 77
 
 
+def sweep_is_current(sweep_dir: Path, sets: tuple[str, ...], trials: int) -> bool:
+    """Whether ``sweep_dir`` holds a sweep of today's robot with these overrides: it names the
+    model the same ``favbot-rl sweep --set`` would run on now (``dynamics.model_version``), with
+    ``trials`` trials and the seed ``SWEEP_SEED``. One made on another model (a refit, a dynamics
+    revision), or naming none, is not reused."""
+    from favbot_rl.cli.sweep import sweep_robot
+    from favbot_rl.physics.dynamics import model_version
+
+    path = sweep_dir / "sweep.json"
+    if not path.is_file():
+        return False
+    meta = json.loads(path.read_text())
+    return (meta.get("model") == model_version(sweep_robot("favbot", list(sets)))
+            and meta.get("trials") == trials and meta.get("seed") == SWEEP_SEED)
+
+
 def own_sweep_table(name: str, sets: tuple[str, ...], out: Path, trials: int) -> Path:
-    """The robot's own sweep (``favbot-rl sweep --set``) and the table ``make-table`` makes of it."""
+    """The robot's own sweep (``favbot-rl sweep --set``) and the table ``make-table`` makes of it.
+    Both are reused only while the sweep is current (``sweep_is_current``); otherwise the sweep
+    is rerun and the table made afresh from it."""
     from favbot_rl.cli import main as cli
 
     sweep_dir, table = out / "sweeps" / name, out / "tables" / f"{name}.yaml"
-    if not (sweep_dir / "sweep.json").exists():
+    if not sweep_is_current(sweep_dir, sets, trials):
+        table.unlink(missing_ok=True)   # made from the old sweep
         argv = ["sweep", "--out", str(sweep_dir), "--trials", str(trials), "--seed", str(SWEEP_SEED), "--no-plots"]
         for s in sets:
             argv += ["--set", s]

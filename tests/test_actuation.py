@@ -81,7 +81,10 @@ def test_scaled():
 
 
 def test_resonance_scaled():
-    t = load_table("tuned")
+    # a fixed table (the shipped tuned one is re-tuned with the robot): RIGHT at 5 kHz tests the
+    # half-up rounding, SEARCH at 57 kHz the shifted robots' turn
+    t = ActuationTable(straight=ModeSetting(3, 3.7), left=ModeSetting(10, 3.4),
+                       right=ModeSetting(5, 3.7), search=ModeSetting(57, 2.9))
     low, high = t.resonance_scaled(0.9), t.resonance_scaled(1.1)
     assert [low[m].freq_khz for m in Mode] == [round(t[m].freq_khz * 0.9 + 1e-9) for m in Mode]
     assert low.search.freq_khz == 51 and high.search.freq_khz == 63     # 57 x 0.9, 57 x 1.1

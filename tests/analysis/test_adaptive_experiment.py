@@ -3,6 +3,8 @@ minutes): a held-out robot's own-sweep table, the issue's checks and the report.
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 
@@ -49,13 +51,39 @@ def test_report_lists_every_robot_and_check(adaptive):
     assert "| f0_-10 | success >= 0.95 | 0.500 | NO |" in md and "2.96 h of driving" in md
 
 
+@pytest.mark.slow
 def test_own_sweep_table_follows_the_shifted_robot(adaptive, tmp_path):
+    # 16 trials, as the experiment: with 2-4 the -10 % robot's CCW turns are too noisy for
+    # make-table's LEFT rule (no frequency turns CCW at the speed floor)
     from favbot_rl.actuation import load_table
-    table = adaptive.own_sweep_table("f0_-10", adaptive.ROBOTS["f0_-10"], tmp_path, trials=2)
+    table = adaptive.own_sweep_table("f0_-10", adaptive.ROBOTS["f0_-10"], tmp_path, trials=16)
     t = load_table(str(table))
     assert t.straight.freq_khz == 8          # the nominal robot's sweep gives 9 kHz; 0.9 x 9 = 8.1
     assert (tmp_path / "sweeps" / "f0_-10" / "robot.yaml").exists()
-    assert adaptive.own_sweep_table("f0_-10", adaptive.ROBOTS["f0_-10"], tmp_path, trials=2) == table   # reused
+    stamp = table.stat().st_mtime_ns
+    assert adaptive.own_sweep_table("f0_-10", adaptive.ROBOTS["f0_-10"], tmp_path, trials=16) == table   # reused
+    assert table.stat().st_mtime_ns == stamp
+
+
+def test_a_sweep_of_another_model_is_not_reused(adaptive, tmp_path):
+    """A committed own sweep made on another model (a refit of favbot, a dynamics revision) or
+    with other trials is stale: own_sweep_table reruns it instead of reusing it."""
+    from favbot_rl.cli.sweep import sweep_robot
+    from favbot_rl.physics.dynamics import model_version
+    sets = adaptive.ROBOTS["f0_-10"]
+    today = model_version(sweep_robot("favbot", list(sets)))
+    assert today != model_version(sweep_robot("favbot", []))       # the shifted robot's own model
+    d = tmp_path / "sweeps" / "f0_-10"
+    d.mkdir(parents=True)
+    assert not adaptive.sweep_is_current(d, sets, 16)               # no sweep
+    for meta, current in [({"model": today, "trials": 16, "seed": adaptive.SWEEP_SEED}, True),
+                          ({"model": "dynamics-2/favbot_f0x0.900@0000000000", "trials": 16,
+                            "seed": adaptive.SWEEP_SEED}, False),
+                          ({"trials": 16, "seed": adaptive.SWEEP_SEED}, False),   # names no model
+                          ({"model": today, "trials": 2, "seed": adaptive.SWEEP_SEED}, False),
+                          ({"model": today, "trials": 16, "seed": 0}, False)]:
+        (d / "sweep.json").write_text(json.dumps({**meta, "records": []}))
+        assert adaptive.sweep_is_current(d, sets, 16) is current, meta
 
 
 def test_the_turning_band_moves_with_the_resonance_scale(adaptive):

@@ -160,11 +160,11 @@ def test_reaching_the_star_terminates_with_bonus(env):
 
 @pytest.mark.parametrize("mode", ["upright", "floor"])
 def test_a_drive_through_the_star_reaches_it(env, tmp_path, mode):
-    """Success is tested along the whole drive: 5 kHz for 5 s passes a star 10 cm ahead (the
-    robot would end ~17 cm on). The mission ends when the radius is entered, there: no
+    """Success is tested along the whole drive: 5 kHz for 5 s passes a star 8 cm ahead (the
+    robot would end ~13 cm on). The mission ends when the radius is entered, there: no
     vision pause."""
     cfgio.save(dataclasses.replace(camera.load_camera("default"), mode=mode), tmp_path / "cam.yaml")
-    gen = fixed_scenario([0.0, 0.0, 0.0], [10.0, 0.0, np.pi], env.nominal)
+    gen = fixed_scenario([0.0, 0.0, 0.0], [8.0, 0.0, np.pi], env.nominal)
     e = FavbotEnv(EnvConfig(action_mode="duration", camera=str(tmp_path / "cam.yaml")), generator=gen)
     s0 = e.reset(jax.random.PRNGKey(1))
     s1 = jax.jit(e.step)(s0, jnp.array([4, 49], jnp.int32))       # 5 kHz for 5.0 s
@@ -175,12 +175,12 @@ def test_a_drive_through_the_star_reaches_it(env, tmp_path, mode):
     # the mission ends where the path enters the radius (a floor star is driven over only
     # when it is not the mission's end: a moving star before its last placement)
     assert float(s1.metrics["distance_cm"]) == pytest.approx(e.cfg.success_radius_cm, abs=1e-3)
-    assert float(s1.pipeline_state.pose[0]) == pytest.approx(10.0 - e.cfg.success_radius_cm, abs=0.3)
+    assert float(s1.pipeline_state.pose[0]) == pytest.approx(8.0 - e.cfg.success_radius_cm, abs=0.3)
     # the same drive, but checked only at its end, would have missed: it ends past the radius
     far = FavbotEnv(EnvConfig(action_mode="duration"), generator=fixed_scenario(
         [0.0, 0.0, 0.0], [60.0, 0.0, np.pi], env.nominal))
     end = jax.jit(far.step)(far.reset(jax.random.PRNGKey(1)), jnp.array([4, 49], jnp.int32))
-    assert float(end.pipeline_state.pose[0]) > 10.0 + e.cfg.success_radius_cm
+    assert float(end.pipeline_state.pose[0]) > 8.0 + e.cfg.success_radius_cm
 
 
 def test_mission_time_limit_truncates(env):

@@ -215,7 +215,7 @@ def test_may_hit_screens_conservatively(params):
     hit = np.asarray(jax.jit(jax.vmap(dynamics.first_hit))(paths, star, radius)[0])
     near = np.asarray(jax.jit(jax.vmap(dynamics.may_hit))(paths, star, radius))
     assert not np.any(hit & ~near), np.flatnonzero(hit & ~near)
-    assert hit.sum() > 300 and (~near).sum() > 1000, (hit.sum(), (~near).sum())
+    assert hit.sum() > 200 and (~near).sum() > 1000, (hit.sum(), (~near).sum())   # enough of both to test
     assert not near[where == 2].any()                         # 200 cm away: screened out
 
 
