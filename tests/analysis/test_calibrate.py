@@ -14,12 +14,16 @@ from favbot_rl import config as cfgio
 from favbot_rl.physics import model
 from favbot_rl.physics.params import NoiseConfig, load_robot
 
-#: the perturbation to recover: mode index -> factor. On the refitted robot modes 5 and 6
-#: (10.5 kHz, Q 10; 35 kHz, Q 18) are identified from a noise-free sweep to 0.4 %; the others
-#: are not: a fit-back matching the data to 0.02 cm/s moves the 8.0 kHz mode's factor by 5-6 %
-#: and the 58-62 kHz modes' by 2-4 % (measured with 5 % / 3 % perturbations), trading them
-#: against their neighbours. 5 % at 10.5 kHz keeps the nominal misfit over 5x the tolerance.
+#: the perturbation to recover: mode index -> factor. On the previous robot (f79d737404) modes
+#: 5 and 6 (10.5 kHz, Q 10; 35 kHz, Q 18) were identified from a noise-free sweep to 0.4 %; the
+#: others were not: a fit-back matching the data to 0.02 cm/s moved the 8.0 kHz mode's factor by
+#: 5-6 % and the 58-62 kHz modes' by 2-4 % (measured with 5 % / 3 % perturbations), trading them
+#: against their neighbours. On the shipped robot (e910fdca60) mode 6 (35.2 kHz, Q 22) is not
+#: identified either: one fit-back recovered 1.0245 for 1.0470 (2.2 % off), its motion confined
+#: to 35 kHz of the integer grid. Both modes are perturbed; mode 5's factor is checked.
+#: 5 % at 10.7 kHz keeps the nominal misfit over 5x the tolerance.
 CALIB_SCALE = {5: 1.05, 6: 1.03}
+IDENTIFIED = (5,)                       # the perturbed modes a fit-back recovers to TOL_CALIB
 GAIN_SCALE = {0: 1.15, 2: 0.85, 4: 1.15, 8: 0.85}
 MISSING_KHZ = (20, 40, 80)             # missing frequencies are allowed
 #: Stated tolerances of the fit-back by a 2-start x 300-step fit (set on the earlier robot, nominal misfit 0.30 cm/s,
@@ -73,7 +77,7 @@ def test_fit_back_recovers_a_perturbed_robot(tmp_path, capsys):
     # the perturbation is large (nominal misfit over 5x the tolerance) and the fit removes it
     assert np.sqrt(np.mean(nominal[:, :2] ** 2)) > 5 * TOL_RMS_V
     assert rms_v < TOL_RMS_V and rms_w < TOL_RMS_OMEGA, (rms_v, rms_w)
-    for k in CALIB_SCALE:
+    for k in IDENTIFIED:
         rel = fitted.modes[k].calib / true.modes[k].calib - 1
         assert abs(rel) < TOL_CALIB, (k, fitted.modes[k].calib, true.modes[k].calib)
         assert abs(base.modes[k].calib / true.modes[k].calib - 1) > 0.028   # where it started

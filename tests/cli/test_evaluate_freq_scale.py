@@ -7,6 +7,7 @@ import json
 
 import pytest
 
+from favbot_rl.actuation import load_table
 from favbot_rl.cli import main
 
 
@@ -17,7 +18,9 @@ def test_table_is_driven_scaled_and_recorded(tmp_path):
                  "--set", "robot.f0_scale=0.9", "--episodes", "4", "--seed", "3", "--out", str(out)]) == 0
     m = json.loads((out / "metrics.json").read_text())
     assert m["freq_scale"] == 0.9 and m["overrides"] == ["robot.f0_scale=0.9"]
-    assert m["actuation"]["search"]["freq_khz"] == 51 and m["actuation"]["left"]["freq_khz"] == 9   # 57, 10 x 0.9
+    want = load_table("tuned").resonance_scaled(0.9)          # every frequency x 0.9, half up
+    assert m["actuation"]["search"]["freq_khz"] == want.search.freq_khz == 51     # 57 x 0.9
+    assert m["actuation"]["left"]["freq_khz"] == want.left.freq_khz
 
 
 @pytest.mark.slow

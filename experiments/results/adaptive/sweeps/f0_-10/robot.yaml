@@ -16,123 +16,123 @@ modes:
 - bristle: 1
   boundary: guided
   order: 1
-  calib: 1.118781
-  q: 2.525
-  gain: 0.2238
-  phi_deg: -4.085
-  psi_deg: -17.66
+  calib: 1.029294
+  q: 2.838
+  gain: 0.25758
+  phi_deg: -1.533
+  psi_deg: -43.788
   share:
-  - 1.71469
-  - -0.65652
-  - -0.49357
+  - 1.69692
+  - -0.66919
+  - -0.54436
 - bristle: 1
   boundary: guided
   order: 1
-  calib: 0.879318
-  q: 3.479
-  gain: 0.05441
-  phi_deg: 49.219
-  psi_deg: -171.778
+  calib: 0.9498240000000001
+  q: 2.885
+  gain: 0.04264
+  phi_deg: 48.899
+  psi_deg: -170.472
   share:
-  - 0.7688
-  - 0.90535
-  - 0.78047
+  - 0.74522
+  - 0.87868
+  - 0.85503
 - bristle: 0
   boundary: guided
   order: 1
-  calib: 1.0458269999999998
-  q: 4.2
-  gain: 0.10802
-  phi_deg: 26.057
-  psi_deg: 15.409
+  calib: 0.9418320000000001
+  q: 3.219
+  gain: 0.11393
+  phi_deg: 16.784
+  psi_deg: 24.61
   share:
-  - 0.23849
-  - 0.65718
-  - 0.84717
+  - 0.0946
+  - 0.62846
+  - 0.8102
 - bristle: 2
   boundary: guided
   order: 1
-  calib: 1.203885
-  q: 11.019
-  gain: 0.01973
-  phi_deg: -164.433
-  psi_deg: -79.697
+  calib: 1.213722
+  q: 7.533
+  gain: 0.03025
+  phi_deg: -145.576
+  psi_deg: -120.241
   share:
-  - 0.30679
-  - 0.69733
-  - 1.16514
+  - -0.00348
+  - 0.78884
+  - 1.34245
 - bristle: 1
   boundary: pinned
   order: 1
-  calib: 0.776988
-  q: 5.909
-  gain: 0.05491
-  phi_deg: -2.312
-  psi_deg: 41.748
+  calib: 0.767799
+  q: 5.482
+  gain: 0.05476
+  phi_deg: -0.073
+  psi_deg: 14.59
   share:
-  - 5.67929
-  - -1.30155
-  - -1.09993
+  - 5.5104
+  - -1.25521
+  - -1.237
 - bristle: 2
   boundary: pinned
   order: 1
-  calib: 0.5735340000000001
-  q: 10.16
-  gain: 0.11959
-  phi_deg: 3.582
-  psi_deg: -101.946
+  calib: 0.581049
+  q: 8.776
+  gain: 0.10994
+  phi_deg: 1.245
+  psi_deg: -88.052
   share:
-  - -1.97921
-  - 0.49002
-  - 0.77401
+  - -2.10131
+  - 0.54587
+  - 0.74142
 - bristle: 1
   boundary: pinned
   order: 2
-  calib: 0.9115920000000001
-  q: 18.201
-  gain: 0.05939
-  phi_deg: 107.85
-  psi_deg: -22.83
+  calib: 0.9148950000000001
+  q: 22.104
+  gain: 0.04877
+  phi_deg: 124.471
+  psi_deg: -3.375
   share:
-  - 0.04077
-  - 1.34033
-  - -0.24412
+  - -0.07026
+  - 1.30056
+  - -0.24633
 - bristle: 2
   boundary: free
   order: 3
-  calib: 0.844506
-  q: 20.183
-  gain: 0.06034
-  phi_deg: -72.654
-  psi_deg: -49.091
+  calib: 0.843255
+  q: 19.202
+  gain: 0.05488
+  phi_deg: -75.381
+  psi_deg: -49.874
   share:
-  - 0.61972
-  - 1.1955
-  - -0.71508
+  - 0.43346
+  - 1.1223
+  - -0.87582
 - bristle: 0
   boundary: free
   order: 3
-  calib: 0.95067
-  q: 16.441
-  gain: 0.11515
-  phi_deg: 97.381
-  psi_deg: 85.039
+  calib: 0.945693
+  q: 16.499
+  gain: 0.13503
+  phi_deg: 94.273
+  psi_deg: 81.255
   share:
-  - 0.07157
-  - -1.29776
-  - 1.04398
+  - -0.03919
+  - -1.30913
+  - 1.20475
 - bristle: 1
   boundary: guided
   order: 3
-  calib: 1.016055
-  q: 19.506
-  gain: 0.14158
-  phi_deg: -100.058
-  psi_deg: -89.649
+  calib: 1.015749
+  q: 20.766
+  gain: 0.14123
+  phi_deg: -93.663
+  psi_deg: -95.093
   share:
-  - -0.10876
-  - 0.72882
-  - -1.04216
+  - -0.00739
+  - 0.79677
+  - -0.85745
 youngs_modulus_gpa: 193.0
 density_kg_m3: 8000.0
 tilt_deg: 20.0
@@ -149,7 +149,7 @@ rolloff_khz: 23.0
 mu_s: 1.0
 softness: 0.02
 bounce_threshold: 2.0
-speed_scale_cm_s: 15.48361
+speed_scale_cm_s: 17.47819
 tilt_drift_cm_s_per_deg: 0.3
 substrate: glass
 noise:
