@@ -47,6 +47,8 @@ from pathlib import Path
 from favbot_rl.analysis.benchmark import (BenchmarkConfig, ControllerSpec, LearnedSpec, TestSet,
                                           run_benchmark)
 from favbot_rl.analysis.characterise import SweepSettings
+from favbot_rl.cli.sweep import sweep_robot
+from favbot_rl.physics.dynamics import model_version
 
 #: held-out robot -> its ``KEY=VALUE`` overrides of the static task
 ROBOTS = {"nominal": (), "f0_-10": ("robot.f0_scale=0.90",), "f0_+10": ("robot.f0_scale=1.10",),
@@ -59,9 +61,6 @@ def sweep_is_current(sweep_dir: Path, sets: tuple[str, ...], trials: int) -> boo
     model the same ``favbot-rl sweep --set`` would run on now (``dynamics.model_version``), with
     ``trials`` trials and the seed ``SWEEP_SEED``. One made on another model (a refit, a dynamics
     revision), or naming none, is not reused."""
-    from favbot_rl.cli.sweep import sweep_robot
-    from favbot_rl.physics.dynamics import model_version
-
     path = sweep_dir / "sweep.json"
     if not path.is_file():
         return False
@@ -398,7 +397,6 @@ def main(argv=None) -> int:
                                 for m, v in load_table(str(own)).to_dict().items())
         results[robot] = {"rows": res["rows"], "own_table": own_txt, "wall_s": time.perf_counter() - t}
         print(f"{robot}: {time.perf_counter() - t:.0f} s", flush=True)
-    from favbot_rl.physics.dynamics import model_version
     from favbot_rl.physics.params import load_robot
     settings = SweepSettings()
     meta = {"episodes": args.episodes, "seed": args.seed, "trials": args.trials, "robots": {r: list(ROBOTS[r]) for r in args.robots},
