@@ -250,6 +250,13 @@ def steps() -> list[Step]:
         Step("blind-probe", ([PY, "experiments/blind_probe.py"],),
              (Json("experiments/results/adaptive/probe/results.json", ("meta", "model")),),
              needs=policies, minutes=15),
+        Step("scale-filter", ([PY, "experiments/scale_filter.py"],),
+             (Json("experiments/results/adaptive/filter/results.json", ("meta", "model")),),
+             needs=(*policies, "adaptive"), minutes=15),
+        Step("scale-filter-glass", ([PY, "experiments/scale_filter.py", "--substrates", "glass", "--out",
+                                     "experiments/results/adaptive/filter-glass"],),
+             (Json("experiments/results/adaptive/filter-glass/results.json", ("meta", "model")),),
+             needs=(*policies, "adaptive"), minutes=10),
     ]
     return out
 

@@ -37,6 +37,10 @@ def register(sub) -> None:
                         "robot whose resonances are all x S: the table's ActuationTable.resonance_scaled, "
                         "a policy's control.rescale; e.g. with --set robot.f0_scale=0.9 --freq-scale 0.9 "
                         "(the scale told, not found). Not for --controller random")
+    p.add_argument("--scale-filter", action="store_true",
+                   help="find the robot's resonance scale online and drive the policy x it "
+                        "(control.scale_filter; --controller policy with a memoryless policy; the "
+                        "filter's model family is the robot the policy was trained on)")
     p.add_argument("--out", required=True, type=Path, help="output directory")
     p.set_defaults(func=run)
 
@@ -67,6 +71,9 @@ def run(args) -> int:
         if args.controller == "random":
             raise ValueError("--freq-scale scales a table's or a policy's frequencies; "
                              "--controller random draws them uniformly (give table, oracle or policy)")
+    if args.scale_filter and (args.controller != "policy" or args.freq_scale is not None):
+        raise ValueError("--scale-filter finds the scale a policy's frequencies are multiplied by: give "
+                         f"--controller policy (got {args.controller!r}) and no --freq-scale")
     env_cfg, extra = None, {}
     from favbot_rl.config import to_dict
 
@@ -87,6 +94,8 @@ def run(args) -> int:
         if args.policy is not None:
             raise ValueError("--policy is only for --controller policy")
         controller = make_controller(args.controller)   # ValueError lists the valid names
+    if args.scale_filter and controller.init_memory is not None:
+        raise ValueError(f"--scale-filter drives a memoryless policy; {args.policy!r} is recurrent")
     table = load_table(args.actuation)               # ConfigError (a ValueError) lists set1, set2
     if args.freq_scale is not None:
         if args.controller == "policy":
@@ -110,6 +119,11 @@ def run(args) -> int:
             apply_overrides(env_cfg or EnvConfig(), scenario, args.sets, tmp)
     claim_out_dir(args.out, "evaluate")   # before any work: a file, read-only or another run is refused
     env_cfg, scenario = apply_overrides(env_cfg or EnvConfig(), scenario, args.sets, args.out / "derived")
+    if args.scale_filter:
+        from favbot_rl.control.scale_filter import scale_filter_controller
+        lo, hi = scenario.bearing_deg
+        controller = scale_filter_controller(controller, pol.env_cfg.robot,
+                                             bearing_deg=(max(lo - 10.0, -180.0), min(hi + 10.0, 180.0)))
     t0 = time.perf_counter()
     metrics = evaluate(controller, table, args.episodes, args.seed, scenario, env_cfg)
     metrics.update(extra)
@@ -118,6 +132,7 @@ def run(args) -> int:
     metrics["scenario_name"] = str(scenario_name)
     metrics["overrides"] = list(args.sets)
     metrics["freq_scale"] = args.freq_scale
+    metrics["scale_filter"] = bool(args.scale_filter)
     path = atomic_write_json(args.out / "metrics.json", metrics)
     sr = metrics["success_rate"]
     what = controller.name if args.controller == "policy" else f"{args.controller} / {args.actuation}"

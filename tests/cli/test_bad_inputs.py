@@ -100,6 +100,12 @@ CATALOG = [
     ("frequency", "evaluate-freq-scale-0", ["evaluate", "--freq-scale", "0", "--out", "{OUT}"], None),
     ("frequency", "evaluate-freq-scale-random", ["evaluate", "--controller", "random", "--freq-scale", "0.9",
                                                  "--out", "{OUT}"], None),
+    ("frequency", "evaluate-scale-filter-table", ["evaluate", "--scale-filter", "--out", "{OUT}"], None),
+    ("frequency", "evaluate-scale-filter-and-scale", ["evaluate", "--controller", "policy", "--policy",
+                                                      "ppo-freq-duration", "--scale-filter", "--freq-scale", "0.9",
+                                                      "--out", "{OUT}"], None),
+    ("frequency", "evaluate-scale-filter-recurrent", ["evaluate", "--controller", "policy", "--policy",
+                                                      "ppo-gru-duration", "--scale-filter", "--out", "{OUT}"], None),
     # ------------------------------------------------------------------ durations
     ("duration", "table-zero", ["evaluate", "--actuation", "{IN}", "--out", "{OUT}"], table(duration_s=0.0)),
     ("duration", "table-off-grid", ["evaluate", "--actuation", "{IN}", "--out", "{OUT}"], table(duration_s=0.15)),

@@ -30,3 +30,14 @@ def test_policy_is_driven_scaled(tmp_path):
                  "--episodes", "2", "--out", str(out)]) == 0
     m = json.loads((out / "metrics.json").read_text())
     assert m["freq_scale"] == 1.1 and m["controller"].endswith("x1.1")
+
+
+@pytest.mark.slow
+def test_policy_is_driven_through_the_scale_filter(tmp_path):
+    out = tmp_path / "f"
+    assert main(["evaluate", "--controller", "policy", "--policy", "ppo-freq-duration", "--scale-filter",
+                 "--set", "robot.f0_scale=0.9", "--scenario", "static", "--episodes", "8", "--seed", "1000",
+                 "--out", str(out)]) == 0
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["scale_filter"] is True and m["controller"].endswith("+ scale filter")
+    assert m["success_rate"]["n"] == 8

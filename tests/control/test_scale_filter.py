@@ -1,0 +1,133 @@
+"""``control.scale_filter``: the card found in a frame, the scale posterior from pairs of frames,
+the search belief and its drive, and the controller's refusals."""
+
+from __future__ import annotations
+
+import math
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from favbot_rl import camera
+from favbot_rl.control import scale_filter as sf
+from favbot_rl.control.table import Controller
+
+RENDER = jax.jit(camera.render, static_argnames="static")
+MEASURE = jax.jit(sf.measure)
+
+
+@pytest.fixture(scope="module")
+def tw():
+    return jnp.asarray(sf.twist_grid())
+
+
+def _memory(n, tw, prior=(-130.0, -30.0)):
+    policy = Controller("p", lambda *a: None, None, act=lambda env, state, params, key: None)
+    return sf.scale_filter_controller(policy, bearing_deg=prior).init_memory(n)
+
+
+SETTINGS = sf.FilterSettings(*map(jnp.float32, sf.FilterSettings()))
+
+
+def test_the_card_gives_bearing_and_range_from_the_camera():
+    rng = np.random.default_rng(3)
+    params = camera.CameraParams()
+    errs_b, errs_r = [], []
+    for i in range(40):
+        dist, bearing, theta = rng.uniform(15, 50), math.radians(rng.uniform(-20, 20)), rng.uniform(-3, 3)
+        pose = np.array([rng.uniform(-20, 20), rng.uniform(-20, 20), theta], np.float32)
+        cam = pose[:2] + sf.CAM_OFFSET_CM * np.array([math.cos(theta), math.sin(theta)])
+        star = cam + dist * np.array([math.cos(theta + bearing), math.sin(theta + bearing)])
+        target = np.array([star[0], star[1], theta + bearing + math.pi + rng.uniform(-0.3, 0.3)], np.float32)
+        seen, ok, b, r = MEASURE(RENDER(pose, target, params, i))
+        assert bool(seen) and bool(ok), (dist, bearing)
+        errs_b.append(float(b) - bearing)
+        errs_r.append(float(r) / dist - 1.0)
+    assert np.max(np.abs(errs_b)) < 0.03          # rad: under a pixel (0.026 rad) at the frame's centre
+    assert np.median(np.abs(errs_r)) < 0.1 and np.max(np.abs(errs_r)) < 0.3
+    # the star behind the robot: no card
+    seen, ok, _, _ = MEASURE(RENDER(np.zeros(3, np.float32), np.array([-30.0, 0.0, 0.0], np.float32), params, 0))
+    assert not bool(seen) and not bool(ok)
+
+
+def test_the_hypotheses_are_floor_major():
+    tw = sf.twist_grid(scales=[0.9, 1.1], substrates=("glass", "teflon"))
+    assert tw.shape == (4, 100, 3)
+    glass = sf.twist_grid(scales=[1.1], substrates=("glass",))
+    np.testing.assert_array_equal(tw[1], glass[0])
+    assert np.max(np.abs(tw[3, :, 2])) < 0.9 * np.max(np.abs(tw[1, :, 2]))   # Teflon turns slower
+
+
+def test_pairs_of_frames_find_the_scale(tw):
+    """Noise-free bearings of a robot with resonances x0.9 after the drives of a nominal turn and
+    drive: four pairs put the posterior's MAP on 0.9 from a uniform prior."""
+    true = int(np.argmin(np.abs(sf.S_GRID - 0.90)))
+    mem = _memory(1, tw)
+    mem = mem._replace(seen_once=jnp.ones((1,), bool))
+    b, r = jnp.array([0.2]), jnp.array([35.0])
+    post = None
+    for k, d in [(50, 2.0), (7, 3.0), (52, 1.0), (8, 2.0)]:         # kHz - 1 index, s
+        mem = mem._replace(prev_ok=jnp.ones((1,), bool), prev_b=b, prev_r=r,
+                           prev_k=jnp.array([k], jnp.int32), prev_d=jnp.array([d]))
+        b_new, _ = sf.predicted_bearing(b, r, tw[true, k][None], jnp.array([d]))
+        r = r - 2.0
+        b = b_new
+        mem, post = sf.filter_step(tw, SETTINGS, mem, jnp.ones((1,), bool), jnp.ones((1,), bool), b, r)
+    p = np.exp(np.asarray(post[0])).reshape(len(sf.SUBSTRATES), -1).sum(axis=0)      # scale marginal
+    s_map = float(sf.S_GRID[int(np.argmax(p))])
+    assert abs(s_map - 0.90) <= 0.0125
+    assert p[np.abs(sf.S_GRID - 0.90) <= 0.0125].sum() > 0.7       # 0.78 measured
+
+
+def test_a_blank_frame_removes_the_bearings_a_turn_would_have_shown(tw):
+    """After a 5 s drive at 51 kHz, a frame without the star leaves less mass at the scales that
+    drive turns (0.9: the 57 kHz mode x0.9) than at those it does not move (1.1)."""
+    mem = _memory(1, tw)
+    k = 50
+    tw_k = jnp.take_along_axis(tw[None], jnp.array([k])[:, None, None, None], axis=2)[:, :, 0]
+    mem = mem._replace(pose=sf._compose(mem.pose, tw_k, jnp.full((1, 1), 5.0)))
+    no = jnp.zeros((1,), bool)
+    mem, post = sf.filter_step(tw, SETTINGS, mem, no, no, jnp.zeros(1), jnp.zeros(1))
+    p = np.exp(np.asarray(post[0]))
+    i09, i11 = (int(np.argmin(np.abs(sf.S_GRID - s))) for s in (0.90, 1.10))
+    assert p[i09] < 0.7 * p[i11]
+
+
+def test_the_search_drive_turns_the_robot_the_belief_holds(tw):
+    """A belief concentrated on one scale searches at that robot's clockwise turn (57 kHz x s)."""
+    for s in (0.90, 1.00, 1.10):
+        mem = _memory(1, tw)
+        keep = np.zeros(tw.shape[0], bool)
+        keep[:len(sf.S_GRID)] = np.abs(sf.S_GRID - s) <= 0.006              # glass hypotheses
+        logw = jnp.where(jnp.asarray(keep)[None, :, None], mem.logw, -60.0)
+        mem = mem._replace(logw=sf._normalise(logw, (1, 2)))
+        f = int(sf.search_action(tw, mem)[0]) + 1
+        assert abs(f - 57 * s) <= 1.5, (s, f)
+
+
+def test_bad_settings_are_refused():
+    policy = Controller("p", lambda *a: None, None, act=lambda env, state, params, key: None)
+    with pytest.raises(ValueError, match="bearing_deg"):
+        sf.scale_filter_controller(policy, bearing_deg=(30.0, -30.0))
+    with pytest.raises(ValueError, match="memoryless"):
+        sf.scale_filter_controller(policy._replace(init_memory=lambda n: None))
+    with pytest.raises(ValueError, match="memoryless"):
+        sf.scale_filter_controller(policy._replace(act=None))
+    with pytest.raises(ValueError, match="substrates.*'carpet'"):
+        sf.scale_filter_controller(policy, substrates=("glass", "carpet"))
+
+
+def test_the_experiment_checks_and_settings(load_script):
+    ex = load_script("experiments/scale_filter.py")
+    with pytest.raises(ValueError, match="sigma_search"):
+        ex._settings(["nonsense=1"])
+    assert ex._settings(["identify=1"]).identify == 1.0
+    row = lambda robot, succ, twf: {"robot": robot, "success": {"mean": succ}, "time_with_failures_s": {"mean": twf}}
+    adaptive = {"results": {"f0_-10": {"rows": [{"controller": "own-sweep", "time_with_failures_s": {"mean": 100.0}}]},
+                            "nominal": {"rows": [{"controller": "ppo-freq-duration",
+                                                  "time_with_failures_s": {"mean": 60.0}}]}}}
+    out = ex.checks([row("f0_-10", 0.96, 125.0), row("nominal", 0.99, 72.0)], adaptive)
+    got = {(c["robot"], c["check"][:7]): c["passed"] for c in out}
+    assert got == {("f0_-10", "success"): True, ("f0_-10", "time wi"): True, ("nominal", "time wi"): False}
