@@ -48,6 +48,10 @@ import numpy as np
 from favbot_rl.actuation import DURATION_UNIT_S
 from favbot_rl.control.rescale import scale_freq_index
 from favbot_rl.control.table import Controller
+from favbot_rl.envs.overrides import derived_robot
+from favbot_rl.physics import model
+from favbot_rl.physics.dynamics import arc_displacement, se2_step
+from favbot_rl.physics.params import SUBSTRATES as KNOWN_SUBSTRATES
 
 #: the scale grid of the belief
 S_GRID = np.round(np.arange(0.84, 1.16 + 1e-9, 0.005), 3)
@@ -75,7 +79,8 @@ START_RANGE_CM = 40.0
 
 
 class FilterSettings(NamedTuple):
-    """Noise levels of the filter's likelihoods (rad), traced."""
+    """The likelihoods' noise levels (rad) and the two variants' switches: a pytree of floats
+    passed traced (``scale_filter_controller``'s params), so changing one does not recompile."""
     sigma_search: float = 0.15      # bearing error of the rotation-only search model
     sigma_pair: float = 0.03        # bearing error of a pair of frames, plus...
     sigma_turn: float = 0.15        # ... this fraction of the predicted rotation
@@ -92,9 +97,6 @@ class FilterSettings(NamedTuple):
 def twist_grid(robot: str = "favbot", scales=S_GRID, substrates=SUBSTRATES) -> np.ndarray:
     """Noise-free twist (len(substrates) x len(scales), 100, 3) of ``robot`` on each substrate
     with its resonances x each scale (substrate-major: the hypotheses of the belief)."""
-    from favbot_rl.envs.overrides import derived_robot
-    from favbot_rl.physics import model
-
     table = jax.jit(model.twist_table)
     return np.stack([np.asarray(table(derived_robot(robot, {"substrate": sub, "f0_scale": float(s)}).params()))
                      for sub in substrates for s in scales]).astype(np.float32)
@@ -127,20 +129,11 @@ def _wrap(a):
     return jnp.mod(a + jnp.pi, 2 * jnp.pi) - jnp.pi
 
 
-def _arc(tw, d):
-    """Body-frame displacement (dx, dy, dtheta) of twist ``tw`` (..., 3) held for ``d`` s."""
-    vx, vy, w = tw[..., 0] * d, tw[..., 1] * d, tw[..., 2] * d
-    small = jnp.abs(w) < 1e-4
-    ws = jnp.where(small, 1.0, w)
-    a = jnp.where(small, 1.0 - w * w / 6.0, jnp.sin(ws) / ws)
-    b = jnp.where(small, 0.5 * w, (1.0 - jnp.cos(ws)) / ws)
-    return a * vx - b * vy, b * vx + a * vy, w
-
-
 def predicted_bearing(b, r, tw, d):
     """Bearing of the card after a drive of twist ``tw`` (..., 3) for ``d`` s, seen before at
     bearing ``b`` and range ``r`` (from the camera, ``CAM_OFFSET_CM`` ahead of the centre)."""
-    dx, dy, dth = _arc(tw, d)
+    dx, dy = arc_displacement(tw, d)
+    dth = tw[..., 2] * d
     tx, ty = CAM_OFFSET_CM + r * jnp.cos(b), r * jnp.sin(b)
     px, py = tx - dx, ty - dy
     c, s = jnp.cos(dth), jnp.sin(dth)
@@ -163,13 +156,6 @@ class Memory(NamedTuple):
 
 def _normalise(x, axes):
     return x - jax.scipy.special.logsumexp(x, axis=axes, keepdims=True)
-
-
-def _compose(pose, tw, d):
-    """``pose`` (..., 3) followed by the exact arc of ``tw`` (..., 3) for ``d`` s."""
-    dx, dy, dth = _arc(tw, d)
-    c, s = jnp.cos(pose[..., 2]), jnp.sin(pose[..., 2])
-    return jnp.stack([pose[..., 0] + c * dx - s * dy, pose[..., 1] + s * dx + c * dy, pose[..., 2] + dth], axis=-1)
 
 
 def _grid_bearings(mem: Memory):
@@ -257,11 +243,9 @@ def scale_filter_controller(policy: Controller, robot: str = "favbot", settings:
         raise ValueError(f"bearing_deg must be (lo, hi) with -180 <= lo < hi <= 180, got {bearing_deg!r}")
     if policy.act is None or policy.init_memory is not None:
         raise ValueError(f"the scale filter drives a memoryless policy with an act; got {policy.name!r}")
-    from favbot_rl.physics.params import SUBSTRATES as KNOWN
-
-    bad = [x for x in substrates if x not in KNOWN]
-    if bad or not substrates:
-        raise ValueError(f"substrates must be a non-empty subset of {sorted(KNOWN)}, got {list(substrates)!r}")
+    if not substrates or any(x not in KNOWN_SUBSTRATES for x in substrates):
+        raise ValueError(f"substrates must be a non-empty subset of {sorted(KNOWN_SUBSTRATES)}, "
+                         f"got {list(substrates)!r}")
     n_sub = len(substrates)
     n_h = n_sub * len(S_GRID)                  # hypotheses: (floor, scale), floor-major
     grid = jnp.asarray(S_GRID, jnp.float32)
@@ -293,7 +277,7 @@ def scale_filter_controller(policy: Controller, robot: str = "favbot", settings:
         k = jnp.where(searching, k_search, jnp.where(identify, k_id, k_pol)).astype(jnp.int32)
         d = jnp.where(searching, SEARCH_S, jnp.where(identify, d_id, d_pol))
         tw_k = jnp.take_along_axis(tw[None], k[:, None, None, None], axis=2)[:, :, 0]      # (n, S, 3)
-        mem = mem._replace(pose=_compose(mem.pose, tw_k, d[:, None]), prev_ok=ok, prev_b=b, prev_r=r, prev_k=k, prev_d=d)
+        mem = mem._replace(pose=se2_step(mem.pose, tw_k, d[:, None]), prev_ok=ok, prev_b=b, prev_r=r, prev_k=k, prev_d=d)
         j_dur = (jnp.round(d / DURATION_UNIT_S) - 1).astype(a_pol.dtype)
         return jnp.stack([k.astype(a_pol.dtype), j_dur], axis=-1), mem
 

@@ -13,6 +13,7 @@ import pytest
 from favbot_rl import camera
 from favbot_rl.control import scale_filter as sf
 from favbot_rl.control.table import Controller
+from favbot_rl.physics.dynamics import se2_step
 
 RENDER = jax.jit(camera.render, static_argnames="static")
 MEASURE = jax.jit(sf.measure)
@@ -87,7 +88,7 @@ def test_a_blank_frame_removes_the_bearings_a_turn_would_have_shown(tw):
     mem = _memory(1, tw)
     k = 50
     tw_k = jnp.take_along_axis(tw[None], jnp.array([k])[:, None, None, None], axis=2)[:, :, 0]
-    mem = mem._replace(pose=sf._compose(mem.pose, tw_k, jnp.full((1, 1), 5.0)))
+    mem = mem._replace(pose=se2_step(mem.pose, tw_k, jnp.full((1, 1), 5.0)))
     no = jnp.zeros((1,), bool)
     mem, post = sf.filter_step(tw, SETTINGS, mem, no, no, jnp.zeros(1), jnp.zeros(1))
     p = np.exp(np.asarray(post[0]))
