@@ -79,8 +79,9 @@ START_RANGE_CM = 40.0
 
 
 class FilterSettings(NamedTuple):
-    """The likelihoods' noise levels (rad) and the two variants' switches: a pytree of floats
-    passed traced (``scale_filter_controller``'s params), so changing one does not recompile."""
+    """The likelihoods' noise levels (rad), passed traced (``scale_filter_controller``'s params:
+    changing one does not recompile), and the two variants' switches, read when the controller is
+    built (a variant that is off is not computed)."""
     sigma_search: float = 0.15      # bearing error of the rotation-only search model
     sigma_pair: float = 0.03        # bearing error of a pair of frames, plus...
     sigma_turn: float = 0.15        # ... this fraction of the predicted rotation
@@ -250,6 +251,7 @@ def scale_filter_controller(policy: Controller, robot: str = "favbot", settings:
     n_h = n_sub * len(S_GRID)                  # hypotheses: (floor, scale), floor-major
     grid = jnp.asarray(S_GRID, jnp.float32)
     act_policy = policy.act
+    identify, research = bool(settings.identify), bool(settings.research)
 
     def init(n):
         inside = (BEARINGS >= math.radians(lo)) & (BEARINGS <= math.radians(hi))
@@ -271,11 +273,13 @@ def scale_filter_controller(policy: Controller, robot: str = "favbot", settings:
         k_pol = scale_freq_index(a_pol[..., 0], s_map)
         d_pol = (a_pol[..., 1] + 1).astype(jnp.float32) * DURATION_UNIT_S
         k_search = search_action(tw, mem)
-        k_id, d_id, any_id = identify_action(tw, st, post, b, r)
-        searching = ~seen & ((st.research > 0.5) | ~mem.seen_once)
-        identify = ok & (conf < CONFIDENT) & any_id & (st.identify > 0.5)
-        k = jnp.where(searching, k_search, jnp.where(identify, k_id, k_pol)).astype(jnp.int32)
-        d = jnp.where(searching, SEARCH_S, jnp.where(identify, d_id, d_pol))
+        searching = ~seen if research else ~seen & ~mem.seen_once
+        k = jnp.where(searching, k_search, k_pol).astype(jnp.int32)
+        d = jnp.where(searching, SEARCH_S, d_pol)
+        if identify:
+            k_id, d_id, any_id = identify_action(tw, st, post, b, r)
+            chosen = ~searching & ok & (conf < CONFIDENT) & any_id
+            k, d = jnp.where(chosen, k_id, k).astype(jnp.int32), jnp.where(chosen, d_id, d)
         tw_k = jnp.take_along_axis(tw[None], k[:, None, None, None], axis=2)[:, :, 0]      # (n, S, 3)
         mem = mem._replace(pose=se2_step(mem.pose, tw_k, d[:, None]), prev_ok=ok, prev_b=b, prev_r=r, prev_k=k, prev_d=d)
         j_dur = (jnp.round(d / DURATION_UNIT_S) - 1).astype(a_pol.dtype)
