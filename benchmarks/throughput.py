@@ -8,7 +8,8 @@
     batch is split over ``--devices`` host devices with ``shard_map`` (one per core); with
     ``--warm N`` also batch 4096 from a state N steps in (auto-resets in every step);
 (b) the gymnasium VectorEnv and SB3 VecEnv (``benchmarks/adapter_throughput.py``);
-(c) the numpy/opencv twin (numpy physics + opencv camera) as one env in a Python loop.
+(c) the numpy/opencv twin (numpy physics + opencv camera) as one env in a Python loop (best
+    of three 1.5 s windows, as (a) is the best of three rollouts).
 The last line is JSON: {"jax_steps_per_s", "reference_steps_per_s", "ratio", ...}.
 ``--soak N`` instead runs N steps with randomisation at its extremes and counts NaN/inf in
 observations, rewards and state.
@@ -110,8 +111,11 @@ def jax_rate(env_cfg, n: int, steps: int, devices: int, warm: int = 0) -> tuple[
     return best, compile_s
 
 
-def reference_rate(seconds: float = 3.0) -> float:
-    """The numpy/opencv twin as one env in a Python loop: physics + camera per step."""
+def reference_rate(seconds: float = 1.5, windows: int = 3) -> float:
+    """The numpy/opencv twin as one env in a Python loop: physics + camera per step; the best of
+    ``windows`` windows of ``seconds``, as the JAX side is the best of three rollouts (this
+    machine's noise slows a window, it never speeds one up: one 3 s mean varied 800-1230
+    steps/s between runs)."""
     import numpy as np
 
     from favbot_rl.camera import twin as camera_ref
@@ -125,16 +129,20 @@ def reference_rate(seconds: float = 3.0) -> float:
     pose, ns = np.zeros(3), (0.0, np.zeros(3), np.zeros(3), 0.0)
     target = np.array([40.0, 5.0, np.pi])
     k = env.static.kick_slots
-    steps, t0 = 0, time.perf_counter()
-    while time.perf_counter() - t0 < seconds:
-        freq = int(rng.integers(1, 101))
-        pose, ns, _ = model_np.integrate(pose, ns, [freq], [1.0], [True], p, rng.standard_normal((1, 4)),
-                                         rng.exponential(size=(1, k)), rng.standard_normal((1, k)),
-                                         rng.standard_normal((1, 6)))
-        ns = (ns[0], ns[1], ns[2], ns[3] + 3.59)                  # the vision pause
-        camera_ref.render_np(pose, target, cam, np.uint32(steps), env.cam_static)
-        steps += 1
-    return steps / (time.perf_counter() - t0)
+    best, total = 0.0, 0
+    for _ in range(windows):
+        steps, t0 = 0, time.perf_counter()
+        while time.perf_counter() - t0 < seconds:
+            freq = int(rng.integers(1, 101))
+            pose, ns, _ = model_np.integrate(pose, ns, [freq], [1.0], [True], p, rng.standard_normal((1, 4)),
+                                             rng.exponential(size=(1, k)), rng.standard_normal((1, k)),
+                                             rng.standard_normal((1, 6)))
+            ns = (ns[0], ns[1], ns[2], ns[3] + 3.59)                  # the vision pause
+            camera_ref.render_np(pose, target, cam, np.uint32(total + steps), env.cam_static)
+            steps += 1
+        total += steps
+        best = max(best, steps / (time.perf_counter() - t0))
+    return best
 
 
 def main(argv=None) -> dict:

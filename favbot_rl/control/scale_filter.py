@@ -28,7 +28,12 @@ only before the first sight. On 200 episodes of each held-out robot (``ppo-freq-
 with both off, 0.755 / 0.840 / 0.770 with ``identify=1``, 0.585 / 0.590 / 0.630 with
 ``research=1``. A third variant, not kept: each policy frequency replaced by the one whose twist
 is closest, in expectation over the posterior, to the nominal robot's there (instead of x the MAP
-scale) gave 0.475 / 0.760 / 0.465 (200 episodes, both floors' hypotheses).
+scale) gave 0.475 / 0.760 / 0.465 (200 episodes, both floors' hypotheses); the one whose twist
+most probably lies within 50 % of the nominal one's (the MAP-scaled one unless 0.05 less
+probable) gave 0.695 / 0.810 / 0.730 against 0.825 / 0.780 / 0.795 (200 episodes, seed 1000).
+The MAP is the weak link, not the rule built on it: in the failed episodes that saw the star, the
+MAP lies within 0.0125 of the true scale on 7 % of the cycles after the first sight (48 % in the
+successes; -10 %, 200 episodes).
 
 The card is found in a frame by its brightness (pixels 26 grey levels above the median of the top
 three rows, which see the background): its column centroid gives the bearing (0.44 px rms on the

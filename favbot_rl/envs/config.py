@@ -56,7 +56,7 @@ class EnvConfig:
     """One env step = one control cycle: actuate, then the vision pipeline runs (vibration off).
 
     Shape settings (``action_mode``, ``observation``, ``substep_s``, ``kick_slots``,
-    ``scenario.moves``) are static: they set the compiled functions. Every number (and the robot and camera they
+    ``exact_hit``, ``scenario.moves``) are static: they set the compiled functions. Every number (and the robot and camera they
     name) becomes the traced ``EnvParams`` (``favbot_rl.envs.params``): changing one does not
     recompile. The electrical budget is the robot's (``RobotConfig.electrical``).
     """
@@ -72,6 +72,7 @@ class EnvConfig:
     vision_s: float = 3.59                # vision pipeline time (paper: 3.59 +- 0.12 s)
     vision_std_s: float = 0.12
     success_radius_cm: float = 4.0        # robot centre within this of the star: reached
+    exact_hit: bool = False               # the swept-path test solves nearly straight arcs as arcs, not tangent lines (dynamics.first_hit)
     max_time_s: float = 300.0             # mission time limit (truncation)
     # reward
     reward_progress: float = 1.0          # per cm of distance gained
@@ -89,6 +90,8 @@ class EnvConfig:
                 raise ConfigError(f"env.{name} must be > 0, got {getattr(self, name)!r}")
         if not 0.01 <= self.substep_s <= 60.0:
             raise ConfigError(f"env.substep_s must be in [0.01, 60] s, got {self.substep_s!r}")
+        if not isinstance(self.exact_hit, bool):
+            raise ConfigError(f"env.exact_hit must be true or false, got {self.exact_hit!r}")
         if not 1 <= self.kick_slots <= 256:
             raise ConfigError(f"env.kick_slots must be an integer in 1..256, got {self.kick_slots!r}")
         if self.vision_std_s < 0:

@@ -7,6 +7,8 @@ observation ``favbot_rl.camera`` (and ``vision.cnn_jax`` for class probabilities
 
 from __future__ import annotations
 
+import functools
+
 from typing import NamedTuple
 
 import jax
@@ -290,7 +292,8 @@ class FavbotEnv(Env):
         that moment. A moving star counts once it is at its last placement.
         """
         d = self.drive(sim, action)
-        return self.conclude(sim, d, dynamics.first_hit(d.path, d.star, sim.params.success_radius_cm))
+        return self.conclude(sim, d, dynamics.first_hit(d.path, d.star, sim.params.success_radius_cm,
+                                                          exact=self.static.exact_hit))
 
     def transition_batch(self, sims: Sim, actions, live=None, caps: tuple[int, ...] | None = None) -> Transition:
         """``vmap(transition)`` over a batch of envs (leading axis), with the swept-path test
@@ -305,7 +308,8 @@ class FavbotEnv(Env):
         near = near if live is None else near & live
         n = near.shape[0]
         none = (jnp.zeros((n,), bool), jnp.zeros((n,), d.end.dtype), d.end)
-        hit = where_compacted(near, dynamics.first_hit, (d.path, d.star, radius), none,
+        test = functools.partial(dynamics.first_hit, exact=self.static.exact_hit)
+        hit = where_compacted(near, test, (d.path, d.star, radius), none,
                               hit_caps(n) if caps is None else caps)
         return jax.vmap(self.conclude)(sims, d, hit)
 

@@ -94,6 +94,7 @@ class EnvStatic:
     camera: CameraStatic
     num_modes: int
     num_robots: int      # nominal robots an episode draws from
+    exact_hit: bool = False   # dynamics.first_hit's exact (not tangent-line) nearly straight arcs
 
     @property
     def card(self) -> bool:
@@ -105,4 +106,5 @@ class EnvStatic:
         pieces = max(1, math.ceil(cfg.longest_drive_s() / cfg.substep_s - 1e-6))
         return cls(action_mode=cfg.action_mode, observation=cfg.observation, substep_s=cfg.substep_s,
                    pieces=pieces, kick_slots=cfg.kick_slots, moves=cfg.scenario.moves,
-                   camera=camera.static(), num_modes=len(robots[0].modes), num_robots=len(robots))
+                   camera=camera.static(), num_modes=len(robots[0].modes), num_robots=len(robots),
+                   exact_hit=cfg.exact_hit)

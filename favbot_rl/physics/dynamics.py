@@ -31,6 +31,8 @@ path comes back as arcs (``Path``) so that the env can test where it passed
 
 from __future__ import annotations
 
+import functools
+
 import hashlib
 import json
 from typing import NamedTuple
@@ -290,10 +292,12 @@ def actuate(key, pose, ns: NoiseState, freq_khz, duration_s, p: RobotParams, *, 
 
 # ---------------------------------------------------------------- WHERE THE DRIVE PASSED
 
-def _arc_entry(start, w, omega, g, point, radius):
+def _arc_entry(start, w, omega, g, point, radius, exact=False):
     """Earliest operational time u in [0, g] at which the arc from ``start`` (x, y) with
     world velocity ``w`` at its start and turn rate ``omega`` is within ``radius`` of
-    ``point`` (analytic: a line or a circle), and whether there is one."""
+    ``point`` (analytic: a line or a circle), and whether there is one. ``exact``: an arc
+    turning by less than 0.05 rad is solved as itself (``_near_straight_entry``), not as its
+    tangent line."""
     q = start - point
     qq = q[0] * q[0] + q[1] * q[1]
     inside0 = qq <= radius ** 2
@@ -321,9 +325,62 @@ def _arc_entry(start, w, omega, g, point, radius):
     u_circ = jnp.where(omega > 0, up, down) / jnp.abs(om)
     hit_circ = (cos_lim > -1.0) & (u_circ <= g)
     straight = jnp.abs(omega) * g < 0.05
+    if exact:
+        # a nearly straight arc stays within sag = |w| |omega| g^2 / 2 of its tangent line
+        # (the line leaves it out: entry error up to 0.3 cm, experiments/first_hit_accuracy.py)
+        hit_near, u_near = _near_straight_entry(q, wx, wy, omega, g, radius)
+        line = jnp.abs(omega) * g < 1e-6       # a line to float32 precision: exact already
+        u_line, hit_line = jnp.where(line, u_line, u_near), jnp.where(line, hit_line, hit_near)
     u = jnp.where(inside0, 0.0, jnp.where(straight, u_line, u_circ))
     hit = (g > 0.0) & (inside0 | jnp.where(straight, hit_line, hit_circ))
     return hit, jnp.clip(u, 0.0, g)
+
+
+_NEWTON_STEPS = 5
+_ENTRY_TOL_CM = 1e-3
+
+
+def _near_straight_entry(q, wx, wy, omega, g, radius):
+    """First entry ``(hit, u)`` of a nearly straight arc (``|omega| g < 0.05``) into the disc of
+    ``radius`` around the point, ``q`` = start - point: the entry of the tangent line into the
+    disc grown by the arc's sag (no later than the arc's own), then Newton on
+    ``|q + S(u) w + C(u) J w|^2 - radius^2``, which moves forward only (from outside, toward
+    the disc) and stops at the arc's end. A hit where the distance there is within
+    ``_ENTRY_TOL_CM`` of the radius."""
+    ww = wx * wx + wy * wy
+    sag = jnp.sqrt(ww) * jnp.abs(omega) * g * g / 2.0
+    r_out = radius + sag
+    qq = q[0] * q[0] + q[1] * q[1]
+    qw = q[0] * wx + q[1] * wy
+    disc = qw * qw - ww * (qq - r_out ** 2)
+    root = jnp.sqrt(jnp.maximum(disc, 0.0))
+    inv_ww = 1.0 / jnp.maximum(ww, _EPS)
+    u_in, u_out = (-qw - root) * inv_ww, (-qw + root) * inv_ww
+    candidate = (disc >= 0.0) & (ww > _EPS) & (u_out >= 0.0) & (u_in <= g)
+    u = jnp.clip(u_in, 0.0, g)
+
+    def dist2_and_slope(u):
+        phi = omega * u
+        p2 = phi * phi
+        s_ = u * (1.0 - p2 / 6.0 + p2 * p2 / 120.0)              # sin(phi) / omega
+        c_ = u * phi * (0.5 - p2 / 24.0)                          # (1 - cos(phi)) / omega
+        dx = q[0] + s_ * wx - c_ * wy
+        dy = q[1] + s_ * wy + c_ * wx
+        cos_p, sin_p = 1.0 - p2 / 2.0 + p2 * p2 / 24.0, phi * (1.0 - p2 / 6.0)
+        vx, vy = cos_p * wx - sin_p * wy, cos_p * wy + sin_p * wx   # the arc's velocity at u
+        return dx * dx + dy * dy - radius ** 2, 2.0 * (dx * vx + dy * vy)
+
+    def newton(_, u):
+        f, df = dist2_and_slope(u)
+        step = jnp.where((f > 0.0) & (df < 0.0), -f / jnp.minimum(df, -_EPS), 0.0)
+        return jnp.minimum(u + step, g)
+
+    # a loop, not unrolled: fused across unrolled steps, XLA recomputed each step's u in every
+    # use of it, and the cost grew geometrically with the steps (5 steps: 20x one step)
+    u = jax.lax.fori_loop(0, _NEWTON_STEPS, newton, u)
+    f, _ = dist2_and_slope(u)
+    hit = candidate & (f <= 2.0 * radius * _ENTRY_TOL_CM)
+    return hit, u
 
 
 def may_hit(path: Path, point, radius):
@@ -342,12 +399,16 @@ def may_hit(path: Path, point, radius):
     return jnp.any((path.length > 0.0) & (q[:, 0] ** 2 + q[:, 1] ** 2 <= reach ** 2))
 
 
-def first_hit(path: Path, point, radius):
+def first_hit(path: Path, point, radius, exact: bool = False):
     """Where a drive first came within ``radius`` of ``point`` (x, y): ``(hit, t, pose)`` with
-    ``t`` the physical time from the drive's start and ``pose`` the robot's pose there."""
+    ``t`` the physical time from the drive's start and ``pose`` the robot's pose there.
+    ``exact`` (static; ``EnvConfig.exact_hit``): nearly straight arcs solved as arcs, not as
+    their tangent lines (the default, dynamics revision 2: on 1,000 episodes of Set 1, Set 2 and
+    ``ppo-freq-duration`` each, no success verdict differs, 8 of 3,000 mission times move by a
+    cycle; ``experiments/first_hit_accuracy.py --closed-loop``)."""
     # the drift shifts each arc linearly in u: test the arc against the point moved back by
     # the drift at the drift-free entry, once (the error left is second order, ~1e-3 cm)
-    entry = jax.vmap(_arc_entry, in_axes=(0, 0, 0, 0, 0, None))
+    entry = jax.vmap(functools.partial(_arc_entry, exact=exact), in_axes=(0, 0, 0, 0, 0, None))
     xy = jnp.broadcast_to(jnp.asarray(point)[:2], path.drift.shape)
     # each arc's world velocity at its start, once for both passes: left to itself XLA
     # recomputes the sine and cosine in every fusion that reads them (4x, on CPU the bulk of

@@ -186,6 +186,54 @@ def test_first_hit_on_arcs_matches_dense_sampling():
                 4.0 if u0 > 0 else np.linalg.norm(np.asarray(start[trial, :2] - star[trial])), abs=0.02)
 
 
+def test_first_hit_exact_on_nearly_straight_arcs_matches_dense_sampling():
+    """Arcs turning by less than 0.05 rad: ``exact=True`` finds the entry (Newton from the
+    sag-grown tangent line) as the first of 20,000 sampled points, to 2e-3 cm; the default
+    tangent line misplaces some by over 0.05 cm (up to 0.3, experiments/first_hit_accuracy.py)."""
+    rng = np.random.default_rng(5)
+    n = 400
+    g = rng.uniform(0.5, 5.0, n)
+    omega = rng.uniform(1e-4, 0.05, n) * rng.choice([-1.0, 1.0], n) / g
+    tw = np.stack([rng.uniform(0.5, 6.0, n), rng.uniform(-1.0, 1.0, n), omega], -1)
+    start = np.stack([np.zeros(n), np.zeros(n), rng.uniform(-np.pi, np.pi, n)], -1)
+    f32 = lambda x: jnp.asarray(x, jnp.float32)
+    near = np.asarray(jax.vmap(dynamics.se2_step)(f32(start), f32(tw), f32(rng.uniform(0.3, 1.0, n) * g)))
+    star = near[:, :2] + rng.uniform(-4.4, 4.4, (n, 2))
+    us = np.linspace(0.0, 1.0, 20_000)[None] * g[:, None]
+    pts = np.asarray(jax.jit(jax.vmap(jax.vmap(dynamics.se2_step, (None, None, 0)), (0, 0, 0)))(
+        f32(start), f32(tw), f32(us)))
+    dist = np.linalg.norm(pts[..., :2] - star[:, None], axis=-1)
+    inside = dist <= 4.0
+    u0 = us[np.arange(n), np.argmax(inside, axis=1)]
+    grazing = np.abs(dist.min(axis=1) - 4.0) < 2e-3     # a verdict may differ only there
+    errors = {}
+    for exact in (False, True):
+        def hit_one(tw, start, g, star):
+            path = dynamics.Path(start=start[None], length=g[None], t0=jnp.zeros(1), rate=jnp.ones(1),
+                                 twist=tw[None], drift=jnp.zeros((1, 2)))
+            return dynamics.first_hit(path, star, 4.0, exact=exact)
+
+        hit, t, pose = map(np.asarray, jax.jit(jax.vmap(hit_one))(f32(tw), f32(start), f32(g), f32(star)))
+        entered = hit & inside.any(axis=1) & ~inside[:, 0]
+        assert entered.sum() > 100
+        errors[exact] = np.abs(np.linalg.norm(pose[:, :2] - star, axis=1) - 4.0)[entered].max()
+        if exact:
+            assert not np.any((hit != inside.any(axis=1)) & ~grazing)
+            assert np.abs(t - u0)[entered].max() <= 2e-3 * g.max()
+    assert errors[True] < 2e-3 < 0.05 < errors[False]
+
+
+def test_exact_hit_is_an_env_setting():
+    """``env.exact_hit`` reaches the env's static settings (a compile-time switch) and is
+    checked: a non-bool names the field."""
+    from favbot_rl.config import ConfigError
+    from favbot_rl.envs.config import EnvConfig
+    from favbot_rl.envs.core import FavbotEnv
+    assert FavbotEnv(EnvConfig(exact_hit=True)).static.exact_hit and not FavbotEnv().static.exact_hit
+    with pytest.raises(ConfigError, match="env.exact_hit"):
+        EnvConfig(exact_hit="yes")
+
+
 def test_may_hit_screens_conservatively(params):
     """``may_hit`` is False only where ``first_hit`` finds no hit: real drives of a perturbed
     robot (frequencies 1-100 kHz, 0.1-5 s, 16 kick slots, the drift of a tilted floor),

@@ -12,6 +12,7 @@ kick_slots: 16            # heading kicks drawn per piece at most
 vision_s: 3.59            # vision pipeline time, s (paper: 3.59 +- 0.12 s)
 vision_std_s: 0.12
 success_radius_cm: 4.0    # robot centre within this of the star: reached (terminates)
+exact_hit: false          # true: nearly straight arcs tested as arcs, not tangent lines (dynamics.first_hit)
 max_time_s: 300.0         # mission time limit, s (truncates)
 
 # energy: the robot's electrical budget (configs/robot/<name>.yaml, electrical: Table III);
