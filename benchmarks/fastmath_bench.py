@@ -1,5 +1,6 @@
-"""``jnp.arctan2`` / ``jnp.arccos`` / ``jnp.mod`` against ``physics.fastmath``'s replacements on XLA:CPU, and a
-multiply-add for scale: seconds per value of a jitted batch, in one process.
+"""``jnp.arctan2`` / ``jnp.arccos`` / ``jnp.mod`` / ``jnp.cos`` + ``jnp.sin`` against ``physics.fastmath``'s
+replacements on XLA:CPU, and a multiply-add for scale: seconds per value of a jitted batch, in
+one process.
 
     JAX_PLATFORMS=cpu python benchmarks/fastmath_bench.py [--n 17408] [--reps 50]
 
@@ -31,6 +32,8 @@ def main(argv=None) -> int:
     parts = {"jnp.arctan2": (jnp.arctan2, (y, x)), "fastmath.atan2": (fastmath.atan2, (y, x)),
              "jnp.arccos": (jnp.arccos, (c,)), "fastmath.arccos": (fastmath.arccos, (c,)),
              "jnp.mod": (jnp.mod, (8.0 * y, 2.0 * jnp.pi)), "fastmath.mod": (fastmath.mod, (8.0 * y, 2.0 * jnp.pi)),
+             "jnp.cos+jnp.sin": (lambda a: (jnp.cos(a), jnp.sin(a)), (8.0 * y,)),
+             "fastmath.sincos": (fastmath.sincos, (8.0 * y,)),
              "multiply-add": (lambda a, b: a * b + a, (y, x))}
     ns = {}
     for name, (f, a) in parts.items():

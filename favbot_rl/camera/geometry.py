@@ -16,6 +16,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from favbot_rl.camera.params import PENTAGRAM_RATIO, CameraParams, CameraStatic
+from favbot_rl.physics.fastmath import sincos
 
 #: Multipliers of the lowbias32 integer hash (Chris Wellons' hash-prospector).
 HASH_M1 = 0x7FEB352D
@@ -254,25 +255,10 @@ def _card_rows(a, b, g, static: CameraStatic, card_vis, min_depth):
     return lo, hi
 
 
-# Cephes sinf/cosf minimax polynomials on [-pi/4, pi/4] and a 3-part pi/2 (Cody-Waite).
-_PIO2 = (1.5703125, 4.837512969970703125e-4, 7.54978995489188216e-8)
-_SIN = (-1.9515295891e-4, 8.3321608736e-3, -1.6666654611e-1)
-_COS = (2.443315711809948e-5, -1.388731625493765e-3, 4.166664568298827e-2)
-
-
-def _sincos(x):
-    """cos(x), sin(x) of float32 x within ~2 ulp for |x| < 1e4 rad (degrading slowly
-    beyond): plain arithmetic that XLA vectorises; its cos/sin are scalar library calls
-    (~8 ns each on x86, as much as the rest of the per-frame geometry)."""
-    j = jnp.round(x * np.float32(2.0 / np.pi))
-    r = ((x - j * _PIO2[0]) - j * _PIO2[1]) - j * _PIO2[2]
-    z = r * r
-    s = r + r * z * ((_SIN[0] * z + _SIN[1]) * z + _SIN[2])
-    c = 1.0 - 0.5 * z + z * z * ((_COS[0] * z + _COS[1]) * z + _COS[2])
-    q = j.astype(jnp.int32) & 3  # quadrant
-    swap = (q & 1) == 1
-    sin_, cos_ = jnp.where(swap, c, s), jnp.where(swap, s, c)
-    return jnp.where((q + 1) & 2 == 2, -cos_, cos_), jnp.where(q & 2 == 2, -sin_, sin_)
+#: cos(x), sin(x) as plain arithmetic that XLA vectorises (``physics.fastmath.sincos``): its own
+#: cos and sin are scalar library calls (~8 ns each on x86, as much as the rest of the
+#: per-frame geometry)
+_sincos = sincos
 
 
 def _materialise(tree):

@@ -30,7 +30,9 @@ with both off, 0.755 / 0.840 / 0.770 with ``identify=1``, 0.585 / 0.590 / 0.630 
 is closest, in expectation over the posterior, to the nominal robot's there (instead of x the MAP
 scale) gave 0.475 / 0.760 / 0.465 (200 episodes, both floors' hypotheses); the one whose twist
 most probably lies within 50 % of the nominal one's (the MAP-scaled one unless 0.05 less
-probable) gave 0.695 / 0.810 / 0.730 against 0.825 / 0.780 / 0.795 (200 episodes, seed 1000).
+probable) gave 0.695 / 0.810 / 0.730 against 0.825 / 0.780 / 0.795 (200 episodes, seed 1000);
+the policy x a scale drawn from the posterior (Thompson sampling) instead of the MAP gave 0.735 /
+0.735 / 0.760 drawn while the star is out of view, 0.670 / 0.720 / 0.650 drawn every cycle.
 The MAP is the weak link, not the rule built on it: in the failed episodes that saw the star, the
 MAP lies within 0.0125 of the true scale on 7 % of the cycles after the first sight (48 % in the
 successes; -10 %, 200 episodes).

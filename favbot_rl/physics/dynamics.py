@@ -173,15 +173,19 @@ def idle(ns: NoiseState, z, duration_s, p: RobotParams) -> NoiseState:
 def arc_displacement(tw: jnp.ndarray, g):
     """Body-frame displacement (x, y) after ``g`` seconds of the constant twist ``tw``."""
     s = tw[..., 2] * g
-    a = jnp.sinc(s / jnp.pi)                        # sin(s) / s
-    b = 0.5 * s * jnp.sinc(s / (2.0 * jnp.pi)) ** 2  # (1 - cos s) / s
+    ch, sh = fastmath.sincos(0.5 * s)
+    z = 0.25 * s * s
+    small = z < 1e-2
+    sinc_h = jnp.where(small, 1.0 - z / 6.0 + z * z / 120.0, sh / jnp.where(small, 1.0, 0.5 * s))   # sin(s/2) / (s/2)
+    a = ch * sinc_h                                  # sin(s) / s
+    b = sh * sinc_h                                  # (1 - cos s) / s
     return g * (a * tw[..., 0] - b * tw[..., 1]), g * (b * tw[..., 0] + a * tw[..., 1])
 
 
 def se2_step(pose: jnp.ndarray, tw: jnp.ndarray, dt) -> jnp.ndarray:
     """Exact SE(2) integration of a constant body twist ``[v_t, v_l, omega]`` over ``dt``."""
     dx_b, dy_b = arc_displacement(tw, dt)
-    c, sn = jnp.cos(pose[..., 2]), jnp.sin(pose[..., 2])
+    c, sn = fastmath.sincos(pose[..., 2])
     return jnp.stack([pose[..., 0] + c * dx_b - sn * dy_b, pose[..., 1] + sn * dx_b + c * dy_b,
                       pose[..., 2] + tw[..., 2] * dt], axis=-1)
 
@@ -208,7 +212,7 @@ def _piece(pose, x, tw, bounce, h, p: RobotParams, zn, gaps, kicks):
     turned = jnp.concatenate([jnp.zeros((1,), op.dtype), jnp.cumsum(kappa)])
     th = pose[2] + tw[2] * u + turned                       # heading at each arc's start
     dx_b, dy_b = arc_displacement(tw, g)
-    c, sn = jnp.cos(th), jnp.sin(th)
+    c, sn = fastmath.sincos(th)
     steps = jnp.stack([c * dx_b - sn * dy_b, sn * dx_b + c * dy_b], -1)       # (K + 1, 2)
     xy = pose[:2] + jnp.concatenate([jnp.zeros((1, 2), op.dtype), jnp.cumsum(steps, 0)[:-1]], 0)
     th_end = pose[2] + tw[2] * op + turned[-1]
@@ -413,7 +417,7 @@ def first_hit(path: Path, point, radius, exact: bool = False):
     # each arc's world velocity at its start, once for both passes: left to itself XLA
     # recomputes the sine and cosine in every fusion that reads them (4x, on CPU the bulk of
     # this function's time)
-    c, s = jnp.cos(path.start[:, 2]), jnp.sin(path.start[:, 2])
+    c, s = fastmath.sincos(path.start[:, 2])
     tw = path.twist
     w = jax.lax.optimization_barrier(jnp.stack([c * tw[:, 0] - s * tw[:, 1], s * tw[:, 0] + c * tw[:, 1]], -1))
     hit0, u0 = entry(path.start[:, :2], w, tw[:, 2], path.length, xy, radius)
