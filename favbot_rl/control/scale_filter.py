@@ -32,7 +32,9 @@ scale) gave 0.475 / 0.760 / 0.465 (200 episodes, both floors' hypotheses); the o
 most probably lies within 50 % of the nominal one's (the MAP-scaled one unless 0.05 less
 probable) gave 0.695 / 0.810 / 0.730 against 0.825 / 0.780 / 0.795 (200 episodes, seed 1000);
 the policy x a scale drawn from the posterior (Thompson sampling) instead of the MAP gave 0.735 /
-0.735 / 0.760 drawn while the star is out of view, 0.670 / 0.720 / 0.650 drawn every cycle.
+0.735 / 0.760 drawn while the star is out of view, 0.670 / 0.720 / 0.650 drawn every cycle;
+the search drive once the star has been out of view 2 (4) frames in a row after its first sight
+gave 0.800 / 0.720 / 0.725 (0.750 / 0.735 / 0.780).
 The MAP is the weak link, not the rule built on it: in the failed episodes that saw the star, the
 MAP lies within 0.0125 of the true scale on 7 % of the cycles after the first sight (48 % in the
 successes; -10 %, 200 episodes).

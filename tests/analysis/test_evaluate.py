@@ -61,7 +61,7 @@ def test_metrics_keys_and_sanity(static_set1):
         assert m["mission_time_s"]["mean"] == pytest.approx(t.mean(), rel=1e-5)
         # the mission ends where the robot's path enters the success disc; first_hit takes an
         # arc turning < 0.05 rad as its tangent line, which misplaces the entry by up to ~0.3 cm
-        # (experiments/first_hit_accuracy.py: a known error, to be fixed with a dynamics revision)
+        # (experiments/first_hit_accuracy.py; env.exact_hit solves those arcs as arcs, off by default)
         d = ro.distance_cm[np.arange(N), ro.cycles][ro.success]
         assert (d <= 4.0 + 0.3).all() and np.median(np.abs(d - 4.0)) < 1e-2, d
 

@@ -132,3 +132,17 @@ def test_the_experiment_checks_and_settings(load_script):
     out = ex.checks([row("f0_-10", 0.96, 125.0), row("nominal", 0.99, 72.0)], adaptive)
     got = {(c["robot"], c["check"][:7]): c["passed"] for c in out}
     assert got == {("f0_-10", "success"): True, ("f0_-10", "time wi"): True, ("nominal", "time wi"): False}
+
+
+@pytest.mark.slow
+def test_the_diagnosis_runs_and_reports_the_map_and_the_turn_rates(load_script):
+    """``experiments/scale_filter_diagnosis.py`` on a few episodes: the MAP's fractions are
+    fractions, and at 51 kHz (the -10 % robot's clockwise turn) the robot turns clockwise, as the
+    model says."""
+    ex = load_script("experiments/scale_filter_diagnosis.py")
+    out = ex.main(["--robot", "f0_-10", "--episodes", "24"])
+    assert out["model"].startswith("dynamics-")
+    fr = [v for v in out["map_within_tol"].values() if v is not None]
+    assert fr and all(0.0 <= v <= 1.0 for v in fr)
+    assert out["turn_rates"][51]["mean"] < 0 and out["turn_rates"][51]["model"] < 0
+
