@@ -34,7 +34,12 @@ probable) gave 0.695 / 0.810 / 0.730 against 0.825 / 0.780 / 0.795 (200 episodes
 the policy x a scale drawn from the posterior (Thompson sampling) instead of the MAP gave 0.735 /
 0.735 / 0.760 drawn while the star is out of view, 0.670 / 0.720 / 0.650 drawn every cycle;
 the search drive once the star has been out of view 2 (4) frames in a row after its first sight
-gave 0.800 / 0.720 / 0.725 (0.750 / 0.735 / 0.780).
+gave 0.800 / 0.720 / 0.725 (0.750 / 0.735 / 0.780). Replacing the policy while the card is in
+view by the drive (1-13 or 45-70 kHz, 0.5-3 s) whose predicted bearing is nearest the centre in
+posterior expectation, keeping the card in view under 0.8 of it, gave 0.820 / 0.780 / 0.780 off
+centre only, and 0.795 / 0.795 / 0.795 choosing every in-view drive by the expected range after it;
+wider pair likelihoods (``sigma_turn`` 0.3 or 0.5, ``sigma_pair`` 0.06) moved no robot by over
+0.015. In the planner's failures on -10 %, 32 of 41 saw the card and lost it for good.
 The MAP is the weak link, not the rule built on it: in the failed episodes that saw the star, the
 MAP lies within 0.0125 of the true scale on 7 % of the cycles after the first sight (48 % in the
 successes; -10 %, 200 episodes).
