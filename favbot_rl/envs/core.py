@@ -8,7 +8,6 @@ observation ``favbot_rl.camera`` (and ``vision.cnn_jax`` for class probabilities
 from __future__ import annotations
 
 import functools
-
 from typing import NamedTuple
 
 import jax

@@ -32,7 +32,6 @@ path comes back as arcs (``Path``) so that the env can test where it passed
 from __future__ import annotations
 
 import functools
-
 import hashlib
 import json
 from typing import NamedTuple
@@ -331,7 +330,7 @@ def _arc_entry(start, w, omega, g, point, radius, exact=False):
     straight = jnp.abs(omega) * g < 0.05
     if exact:
         # a nearly straight arc stays within sag = |w| |omega| g^2 / 2 of its tangent line
-        # (the line leaves it out: entry error up to 0.3 cm, experiments/first_hit_accuracy.py)
+        # (the line leaves it out: entry error up to 0.35 cm, experiments/first_hit_accuracy.py)
         hit_near, u_near = _near_straight_entry(q, wx, wy, omega, g, radius)
         line = jnp.abs(omega) * g < 1e-6       # a line to float32 precision: exact already
         u_line, hit_line = jnp.where(line, u_line, u_near), jnp.where(line, hit_line, hit_near)
