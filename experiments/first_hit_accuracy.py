@@ -33,6 +33,10 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from favbot_rl.analysis.evaluate import episode_stats, evaluate
+from favbot_rl.analysis.stats import mean_ci
+from favbot_rl.control.learned import policy_controller
+from favbot_rl.envs.config import EnvConfig
 from favbot_rl.physics import dynamics
 
 BANDS = {"straight (0 rad)": (0.0, 0.0), "near-straight (<0.05 rad)": (1e-3, 0.05),
@@ -79,20 +83,15 @@ CONTROLLERS = ("set1", "set2", "ppo-freq-duration")
 
 def closed_loop(episodes: int, seed: int = 0) -> dict:
     """Per controller: the same ``episodes`` with the tangent line and with ``exact_hit``."""
-    from favbot_rl.analysis.evaluate import episode_stats, evaluate
-    from favbot_rl.analysis.stats import mean_ci
-    from favbot_rl.control.learned import policy_controller
-    from favbot_rl.envs.config import EnvConfig
-
     out = {}
     for name in CONTROLLERS:
         eps = []
+        ctrl, pol = (None, None) if name.startswith("set") else policy_controller(name)
         for exact in (False, True):
-            if name.startswith("set"):
+            if ctrl is None:
                 cfg = EnvConfig(exact_hit=exact)
                 m, ro = evaluate("table", name, episodes, seed, "static", cfg, return_rollout=True)
             else:
-                ctrl, pol = policy_controller(name)
                 cfg = dataclasses.replace(pol.env_cfg, exact_hit=exact)
                 m, ro = evaluate(ctrl, "set1", episodes, seed, cfg.scenario, cfg, return_rollout=True)
             eps.append(episode_stats(ro))

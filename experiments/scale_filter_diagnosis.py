@@ -22,7 +22,15 @@ from __future__ import annotations
 import argparse
 import sys
 
+import jax
+import jax.numpy as jnp
 import numpy as np
+
+from favbot_rl.analysis.benchmark import TestSet, test_set_env
+from favbot_rl.analysis.evaluate import episode_stats, evaluate
+from favbot_rl.analysis.tune_table import shortest_cap
+from favbot_rl.control import scale_filter as sfm
+from favbot_rl.control.learned import policy_controller
 
 TRUE_SCALE = {"nominal": 1.0, "f0_-10": 0.9, "f0_+10": 1.1}
 
@@ -34,17 +42,8 @@ def main(argv=None) -> dict:
     ap.add_argument("--seed", type=int, default=1000)
     args = ap.parse_args(argv)
 
-    import jax
-    import jax.numpy as jnp
-
     sys.path.insert(0, "experiments")
-    from adaptive import ROBOTS
-
-    from favbot_rl.analysis.benchmark import TestSet, test_set_env
-    from favbot_rl.analysis.evaluate import episode_stats, evaluate
-    from favbot_rl.analysis.tune_table import shortest_cap
-    from favbot_rl.control import scale_filter as sfm
-    from favbot_rl.control.learned import policy_controller
+    from adaptive import ROBOTS      # the held-out robots (a sibling script, not a package)
 
     true_s = TRUE_SCALE[args.robot]
     policy, pol = policy_controller("ppo-freq-duration")
