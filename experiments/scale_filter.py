@@ -2,14 +2,16 @@
 
     JAX_PLATFORMS=cpu python experiments/scale_filter.py [--out experiments/results/adaptive/filter]
         [--episodes 1000] [--seed 1000] [--policies NAME ...] [--set FIELD=VALUE ...]
-        [--substrates glass teflon]
+        [--substrates glass teflon] [--builds 1]
 
 ``favbot_rl.control.scale_filter``: the controller knows the nominal model family (the
 noise-free twist of the nominal robot on each floor of ``--substrates`` with its resonances x
 ``s``, ``s`` on a grid 0.84-1.16) and not the robot. Until the star is first seen it plans 5 s turning drives on a belief over
 (scale, star bearing), the bearing prior the task's start range +-10 degrees; after, it drives
 the nominal ``ppo-freq-duration`` policy with every frequency x the posterior's MAP scale,
-updating the posterior from the bearing the card moves between frames. ``--set`` changes a
+updating the posterior from the bearing the card moves between frames. ``--builds N`` adds, per
+(floor, scale), N - 1 robots drawn from the per-episode randomisation to the hypotheses (the
+build tolerances the robots carry; ``scale_filter.twist_grid``). ``--set`` changes a
 ``FilterSettings`` field (``identify=1``, ``research=1``: the ablations in the module's
 docstring).
 
@@ -75,7 +77,8 @@ def markdown(rows: list[dict], meta: dict, checked: list[dict]) -> str:
 
     lines = [f"# The scale filter on held-out robots: {meta['episodes']} episodes per row and seed, seed {meta['seed']}",
              "", f"Model `{meta['model']}`. Static scenario. The nominal policies ({', '.join(meta['policies'])}) "
-             "through `favbot_rl.control.scale_filter` (floors " + ", ".join(meta["substrates"]) + "; settings: " +
+             "through `favbot_rl.control.scale_filter` (floors " + ", ".join(meta["substrates"]) +
+             f"; {meta.get('builds', 1)} build(s) per floor and scale; settings: " +
              ", ".join(f"{k}={v:g}" for k, v in meta["settings"].items()) + "). Mean over the training seeds, "
              "Student-t 95 % CI across them; time with failures counted at the 300 s limit. First sight: the "
              "cycle at which the card is first in view, median over episodes and seeds.", "",
@@ -101,6 +104,9 @@ def main(argv=None) -> int:
                                                       "ppo-freq-duration-seed2"])
     ap.add_argument("--substrates", nargs="+", default=["glass", "teflon"],
                     help="the floors the filter's hypotheses cover (physics.params.SUBSTRATES names)")
+    ap.add_argument("--builds", type=int, default=1,
+                    help="robots per (floor, scale) hypothesis: the unperturbed one and builds - 1 drawn "
+                         "from the per-episode randomisation (control.scale_filter.twist_grid)")
     args = ap.parse_args(argv)
     try:
         settings = _settings(args.sets)
@@ -128,7 +134,7 @@ def main(argv=None) -> int:
         env = test_set_env(TestSet(robot, "static", sets), args.out / "derived", interface=loaded[0][1].env_cfg)
         lo, hi = env.scenario.bearing_deg
         first = scale_filter_controller(loaded[0][0], "favbot", settings, (max(lo - 10.0, -180.0), min(hi + 10.0, 180.0)),
-                                        tuple(args.substrates))
+                                        tuple(args.substrates), args.builds)
         per, sight = [], []
         for ctrl, _ in loaded:        # one compile: every policy is a traced param
             c = first._replace(params=(ctrl.params,) + first.params[1:])
@@ -148,6 +154,7 @@ def main(argv=None) -> int:
     checked = checks(rows, adaptive)
     meta = {"episodes": args.episodes, "seed": args.seed, "policies": args.policies,
             "settings": dict(zip(FilterSettings._fields, map(float, settings))), "substrates": args.substrates,
+            "builds": args.builds,
             "model": model_version(load_robot("favbot")), "wall_s": time.perf_counter() - t0,
             "command": " ".join(["JAX_PLATFORMS=cpu python experiments/scale_filter.py", *sys.argv[1:]])}
     atomic_write_json(args.out / "results.json", {"meta": meta, "rows": rows, "checks": checked})

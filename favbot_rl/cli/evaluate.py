@@ -41,6 +41,9 @@ def register(sub) -> None:
                    help="find the robot's resonance scale online and drive the policy x it "
                         "(control.scale_filter; --controller policy with a memoryless policy; the "
                         "filter's model family is the robot the policy was trained on)")
+    p.add_argument("--filter-builds", type=int, default=1, metavar="N",
+                   help="with --scale-filter: robots per (floor, scale) hypothesis, the unperturbed one "
+                        "and N - 1 drawn builds (control.scale_filter.twist_grid; default 1)")
     p.add_argument("--out", required=True, type=Path, help="output directory")
     p.set_defaults(func=run)
 
@@ -74,6 +77,9 @@ def run(args) -> int:
     if args.scale_filter and (args.controller != "policy" or args.freq_scale is not None):
         raise ValueError("--scale-filter finds the scale a policy's frequencies are multiplied by: give "
                          f"--controller policy (got {args.controller!r}) and no --freq-scale")
+    if args.filter_builds < 1 or (args.filter_builds != 1 and not args.scale_filter):
+        raise ValueError(f"--filter-builds must be an integer >= 1 and is for --scale-filter, got "
+                         f"{args.filter_builds}{'' if args.scale_filter else ' without --scale-filter'}")
     env_cfg, extra = None, {}
     from favbot_rl.config import to_dict
 
@@ -123,7 +129,8 @@ def run(args) -> int:
         from favbot_rl.control.scale_filter import scale_filter_controller
         lo, hi = scenario.bearing_deg
         controller = scale_filter_controller(controller, pol.env_cfg.robot,
-                                             bearing_deg=(max(lo - 10.0, -180.0), min(hi + 10.0, 180.0)))
+                                             bearing_deg=(max(lo - 10.0, -180.0), min(hi + 10.0, 180.0)),
+                                             builds=args.filter_builds)
     t0 = time.perf_counter()
     metrics = evaluate(controller, table, args.episodes, args.seed, scenario, env_cfg)
     metrics.update(extra)
@@ -133,6 +140,7 @@ def run(args) -> int:
     metrics["overrides"] = list(args.sets)
     metrics["freq_scale"] = args.freq_scale
     metrics["scale_filter"] = bool(args.scale_filter)
+    metrics["filter_builds"] = args.filter_builds if args.scale_filter else None
     path = atomic_write_json(args.out / "metrics.json", metrics)
     sr = metrics["success_rate"]
     what = controller.name if args.controller == "policy" else f"{args.controller} / {args.actuation}"

@@ -6,7 +6,9 @@ A robot whose every resonance is x ``s`` responds at ``f s`` as the nominal one 
 ``(v_t, v_l, omega)`` of the nominal robot on each floor of ``SUBSTRATES`` with its resonances
 x ``s`` at every commandable frequency, ``s`` on a grid (``S_GRID``, 0.84-1.16 in steps of
 0.005). Its belief is a posterior over those (floor, scale) hypotheses, updated from the camera
-frames alone. It does not know the build tolerances or the noise; its likelihoods allow for them.
+frames alone. It does not know the robot's build or the noise; its likelihoods allow for the
+noise, and ``builds`` > 1 adds, per (floor, scale), ``builds - 1`` robots drawn from the
+per-episode randomisation (``twist_grid``): the posterior's scale marginal then sums over builds.
 
 1. **Search (the star not seen yet).** The belief is a grid over (hypothesis, ``beta``), ``beta``
    the star's bearing at the start (72 bins; prior: the task's start range, ``bearing_deg``). A
@@ -42,7 +44,20 @@ wider pair likelihoods (``sigma_turn`` 0.3 or 0.5, ``sigma_pair`` 0.06) moved no
 0.015. In the planner's failures on -10 %, 32 of 41 saw the card and lost it for good.
 The MAP is the weak link, not the rule built on it: in the failed episodes that saw the star, the
 MAP lies within 0.0125 of the true scale on 7 % of the cycles after the first sight (48 % in the
-successes; -10 %, 200 episodes).
+successes; -10 %, 200 episodes). With the MAP replaced by the true scale after the first sight
+(an oracle, not a controller) -10 % reaches 0.925 (15 failures: 6 never saw the star, 9 first saw
+it at a median cycle 27), so the search alone costs about 0.07.
+
+Builds in the hypotheses (``builds=8``: 1,040 of them) raised success on all three robots (200
+episodes, seed 1000): 0.850 / 0.830 / 0.895 against 0.825 / 0.780 / 0.795 (``builds=4`` on -10 %:
+0.845). On -10 % the failures that saw the star fell from 29 to 7 of 200, and those that never saw
+it rose from 6 to 23. Before the first sight a frame without the star says nothing of how the robot
+moved, so the plan is the same for every episode until then: all 23 drove 49 to 66 kHz in 24
+drives, then 66 kHz to the end, and from 58 kHz on the -10 % robot does not move. Not kept: mixing
+the search belief with 5 % of a uniform one on every blank frame (so that it cannot rule a
+hypothesis out for good) cut -10 %'s never-seen episodes from 23 to 1 but gave 0.885 / 0.725 /
+0.635 (with ``research=1`` as well: -10 % 0.860); search drives of 1, 2, 3 or 5 s chosen by P(seen)
+/ (drive + 3.6 s of vision) gave -10 % 0.815 (``builds=1``).
 
 The card is found in a frame by its brightness (pixels 26 grey levels above the median of the top
 three rows, which see the background): its column centroid gives the bearing (0.44 px rms on the
@@ -64,7 +79,7 @@ from favbot_rl.control.rescale import scale_freq_index
 from favbot_rl.control.table import Controller
 from favbot_rl.envs.overrides import derived_robot
 from favbot_rl.physics import model
-from favbot_rl.physics.dynamics import arc_displacement, se2_step
+from favbot_rl.physics.dynamics import arc_displacement, perturb, se2_step
 from favbot_rl.physics.params import SUBSTRATES as KNOWN_SUBSTRATES
 
 #: the scale grid of the belief
@@ -109,12 +124,26 @@ class FilterSettings(NamedTuple):
                                     #    before its first sight (the policy x the MAP scale after)
 
 
-def twist_grid(robot: str = "favbot", scales=S_GRID, substrates=SUBSTRATES) -> np.ndarray:
-    """Noise-free twist (len(substrates) x len(scales), 100, 3) of ``robot`` on each substrate
-    with its resonances x each scale (substrate-major: the hypotheses of the belief)."""
+def twist_grid(robot: str = "favbot", scales=S_GRID, substrates=SUBSTRATES, builds: int = 1,
+               seed: int = 0) -> np.ndarray:
+    """Noise-free twist (len(substrates) x len(scales) x builds, 100, 3) of ``robot`` on each
+    substrate with its resonances x each scale (substrate-major, then scale: the hypotheses of the
+    belief). ``builds`` > 1 adds, per (substrate, scale), ``builds - 1`` robots drawn from the
+    per-episode randomisation (``dynamics.perturb``, the same draws for every scale: seed
+    ``seed``) after the unperturbed one."""
+    if isinstance(builds, bool) or not isinstance(builds, int) or builds < 1:
+        raise ValueError(f"builds must be an integer >= 1, got {builds!r}")
     table = jax.jit(model.twist_table)
-    return np.stack([np.asarray(table(derived_robot(robot, {"substrate": sub, "f0_scale": float(s)}).params()))
-                     for sub in substrates for s in scales]).astype(np.float32)
+    keys = jax.random.split(jax.random.PRNGKey(seed), max(builds - 1, 1))[:builds - 1]
+    drawn = jax.jit(jax.vmap(lambda k, p: model.twist_table(perturb(k, p)), in_axes=(0, None)))
+    out = []
+    for sub in substrates:
+        for s in scales:
+            p = derived_robot(robot, {"substrate": sub, "f0_scale": float(s)}).params()
+            out.append(np.asarray(table(p))[None])
+            if builds > 1:
+                out.append(np.asarray(drawn(keys, p)))
+    return np.concatenate(out).astype(np.float32)
 
 
 def measure(frame):
@@ -226,9 +255,12 @@ def search_action(tw, mem: Memory):
     w = jnp.exp(mem.logw)                                                        # (n, S, B)
     rel = _grid_bearings(mem)                                                    # (n, S, B)
     rot = tw[:, ks, 2] * SEARCH_S                                                # (S, K)
-    after = _wrap(rel[:, :, None, :] - rot[None, :, :, None])                   # (n, S, K, B)
-    p_seen = jnp.einsum("nsb,nskb->nk", w, (jnp.abs(after) < HALF_FOV - 0.05).astype(jnp.float32))
-    return ks[jnp.argmax(p_seen, axis=1)]
+
+    def p_seen(rot_k):                     # one candidate at a time: (n, S, B), not (n, S, K, B)
+        after = _wrap(rel - rot_k[None, :, None])
+        return jnp.einsum("nsb,nsb->n", w, (jnp.abs(after) < HALF_FOV - 0.05).astype(jnp.float32))
+
+    return ks[jnp.argmax(jax.lax.map(p_seen, rot.T), axis=0)]
 
 
 def identify_action(tw, settings: FilterSettings, post, b, r):
@@ -249,7 +281,8 @@ def identify_action(tw, settings: FilterSettings, post, b, r):
 
 
 def scale_filter_controller(policy: Controller, robot: str = "favbot", settings: FilterSettings = FilterSettings(),
-                            bearing_deg: tuple[float, float] = (-130.0, -30.0), substrates=SUBSTRATES):
+                            bearing_deg: tuple[float, float] = (-130.0, -30.0), substrates=SUBSTRATES,
+                            builds: int = 1):
     """``policy`` (a memoryless duration-mode nominal policy) driven through the scale filter;
     ``bearing_deg``: where the star may be at the start (the search belief's prior: the task's
     start distribution, ``ScenarioConfig.bearing_deg``, with a margin)."""
@@ -262,7 +295,8 @@ def scale_filter_controller(policy: Controller, robot: str = "favbot", settings:
         raise ValueError(f"substrates must be a non-empty subset of {sorted(KNOWN_SUBSTRATES)}, "
                          f"got {list(substrates)!r}")
     n_sub = len(substrates)
-    n_h = n_sub * len(S_GRID)                  # hypotheses: (floor, scale), floor-major
+    tw_grid = twist_grid(robot, S_GRID, tuple(substrates), builds)
+    n_h = tw_grid.shape[0]                     # hypotheses: (floor, scale, build), floor-major
     grid = jnp.asarray(S_GRID, jnp.float32)
     act_policy = policy.act
     identify, research = bool(settings.identify), bool(settings.research)
@@ -280,7 +314,7 @@ def scale_filter_controller(policy: Controller, robot: str = "favbot", settings:
         pol_params, tw, st = params
         seen, ok, b, r = jax.vmap(measure)(state.obs)
         mem, post = filter_step(tw, st, mem, seen, ok, b, r)
-        p = jnp.exp(post).reshape(post.shape[0], n_sub, -1).sum(axis=1)                # scale marginal
+        p = jnp.exp(post).reshape(post.shape[0], n_sub, len(S_GRID), builds).sum(axis=(1, 3))   # scale marginal
         s_map = grid[jnp.argmax(p, axis=1)]
         conf = jnp.sum(p * (jnp.abs(grid[None] - s_map[:, None]) <= TOL + 1e-6), axis=1)
         a_pol = act_policy(env, state, pol_params, key)
@@ -299,6 +333,6 @@ def scale_filter_controller(policy: Controller, robot: str = "favbot", settings:
         j_dur = (jnp.round(d / DURATION_UNIT_S) - 1).astype(a_pol.dtype)
         return jnp.stack([k.astype(a_pol.dtype), j_dur], axis=-1), mem
 
-    params = (policy.params, jnp.asarray(twist_grid(robot, S_GRID, tuple(substrates))),
+    params = (policy.params, jnp.asarray(tw_grid),
               FilterSettings(*map(jnp.float32, settings)))
     return Controller(f"{policy.name} + scale filter", policy.classify, params, act=act, init_memory=init)

@@ -104,6 +104,10 @@ CATALOG = [
     ("frequency", "evaluate-scale-filter-and-scale", ["evaluate", "--controller", "policy", "--policy",
                                                       "ppo-freq-duration", "--scale-filter", "--freq-scale", "0.9",
                                                       "--out", "{OUT}"], None),
+    ("frequency", "evaluate-filter-builds-0", ["evaluate", "--controller", "policy", "--policy",
+                                               "ppo-freq-duration", "--scale-filter", "--filter-builds", "0",
+                                               "--out", "{OUT}"], None),
+    ("frequency", "evaluate-filter-builds-no-filter", ["evaluate", "--filter-builds", "8", "--out", "{OUT}"], None),
     ("frequency", "evaluate-scale-filter-recurrent", ["evaluate", "--controller", "policy", "--policy",
                                                       "ppo-gru-duration", "--scale-filter", "--out", "{OUT}"], None),
     # ------------------------------------------------------------------ durations

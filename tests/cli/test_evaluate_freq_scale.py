@@ -33,11 +33,13 @@ def test_policy_is_driven_scaled(tmp_path):
 
 
 @pytest.mark.slow
-def test_policy_is_driven_through_the_scale_filter(tmp_path):
+@pytest.mark.parametrize("builds", [1, 2])
+def test_policy_is_driven_through_the_scale_filter(tmp_path, builds):
     out = tmp_path / "f"
     assert main(["evaluate", "--controller", "policy", "--policy", "ppo-freq-duration", "--scale-filter",
+                 "--filter-builds", str(builds),
                  "--set", "robot.f0_scale=0.9", "--scenario", "static", "--episodes", "8", "--seed", "1000",
                  "--out", str(out)]) == 0
     m = json.loads((out / "metrics.json").read_text())
     assert m["scale_filter"] is True and m["controller"].endswith("+ scale filter")
-    assert m["success_rate"]["n"] == 8
+    assert m["success_rate"]["n"] == 8 and m["filter_builds"] == builds

@@ -61,6 +61,23 @@ def test_the_hypotheses_are_floor_major():
     assert np.max(np.abs(tw[3, :, 2])) < 0.9 * np.max(np.abs(tw[1, :, 2]))   # Teflon turns slower
 
 
+def test_builds_add_perturbed_robots_after_each_unperturbed_one():
+    """``builds`` = 3: per (floor, scale) the unperturbed robot, then two drawn builds, the same
+    draws at every scale; the draws move the turn rates (the tolerances the filter allows for)."""
+    tw = sf.twist_grid(scales=[0.9, 1.1], substrates=("glass",), builds=3)
+    plain = sf.twist_grid(scales=[0.9, 1.1], substrates=("glass",))
+    assert tw.shape == (6, 100, 3)
+    np.testing.assert_array_equal(tw[[0, 3]], plain)
+    assert np.max(np.abs(tw[1, :, 2] - tw[0, :, 2])) > 0.01              # a build turns differently
+    np.testing.assert_array_equal(tw[1:3], sf.twist_grid(scales=[0.9], substrates=("glass",), builds=3)[1:])
+    policy = Controller("p", lambda *a: None, None, act=lambda env, state, params, key: None)
+    ctrl = sf.scale_filter_controller(policy, substrates=("glass",), builds=2)
+    assert ctrl.init_memory(1).logw.shape == (1, 2 * len(sf.S_GRID), sf.N_BEARING)
+    for bad in (0, 2.0, True):
+        with pytest.raises(ValueError, match=f"builds must be an integer >= 1, got {bad!r}"):
+            sf.twist_grid(scales=[1.0], substrates=("glass",), builds=bad)
+
+
 def test_pairs_of_frames_find_the_scale(tw):
     """Noise-free bearings of a robot with resonances x0.9 after the drives of a nominal turn and
     drive: four pairs put the posterior's MAP on 0.9 from a uniform prior."""
