@@ -57,7 +57,10 @@ drives, then 66 kHz to the end, and from 58 kHz on the -10 % robot does not move
 the search belief with 5 % of a uniform one on every blank frame (so that it cannot rule a
 hypothesis out for good) cut -10 %'s never-seen episodes from 23 to 1 but gave 0.885 / 0.725 /
 0.635 (with ``research=1`` as well: -10 % 0.860); search drives of 1, 2, 3 or 5 s chosen by P(seen)
-/ (drive + 3.6 s of vision) gave -10 % 0.815 (``builds=1``).
+/ (drive + 3.6 s of vision) gave -10 % 0.815 (``builds=1``). Restarting the search belief uniform
+only once no drive shows the star with probability 0.02 (``restart=0.02``, with ``builds=8``), so
+that the plan is unchanged until it has run out, gave 0.895 / 0.825 / 0.895 (-10 %: never seen 5
+of 200 instead of 23).
 
 The card is found in a frame by its brightness (pixels 26 grey levels above the median of the top
 three rows, which see the background): its column centroid gives the bearing (0.44 px rms on the
@@ -122,6 +125,8 @@ class FilterSettings(NamedTuple):
     identify: float = 0.0           # 1: identification drives while the posterior is wide; 0: none
     research: float = 0.0           # 1: the search drive whenever the star is out of view; 0: only
                                     #    before its first sight (the policy x the MAP scale after)
+    restart: float = 0.0            # before the first sight: the search belief restarts uniform when
+                                    #    no search drive shows the star with a higher probability (0: never)
 
 
 def twist_grid(robot: str = "favbot", scales=S_GRID, substrates=SUBSTRATES, builds: int = 1,
@@ -251,6 +256,11 @@ def search_action(tw, mem: Memory):
     """(n,) frequency index of the 5 s drive most likely to bring the star into view at the next
     frame (its small translation neglected). Looking two or three drives ahead (the best
     ``P(seen within m drives) / m``) changed nothing on 200 episodes of each held-out robot."""
+    return search_drive(tw, mem)[0]
+
+
+def search_drive(tw, mem: Memory):
+    """``search_action`` and (n,) the probability that its drive shows the star."""
     ks = jnp.asarray(SEARCH_KHZ - 1)
     w = jnp.exp(mem.logw)                                                        # (n, S, B)
     rel = _grid_bearings(mem)                                                    # (n, S, B)
@@ -260,7 +270,15 @@ def search_action(tw, mem: Memory):
         after = _wrap(rel - rot_k[None, :, None])
         return jnp.einsum("nsb,nsb->n", w, (jnp.abs(after) < HALF_FOV - 0.05).astype(jnp.float32))
 
-    return ks[jnp.argmax(jax.lax.map(p_seen, rot.T), axis=0)]
+    p = jax.lax.map(p_seen, rot.T)                                               # (K, n)
+    return ks[jnp.argmax(p, axis=0)], jnp.max(p, axis=0)
+
+
+def restarted(mem: Memory, stuck) -> Memory:
+    """``mem`` with the search belief of the ``stuck`` (n,) episodes uniform over every
+    (hypothesis, bearing): what they ruled out is forgotten."""
+    uniform = -math.log(mem.logw.shape[1] * mem.logw.shape[2])
+    return mem._replace(logw=jnp.where(stuck[:, None, None], uniform, mem.logw))
 
 
 def identify_action(tw, settings: FilterSettings, post, b, r):
@@ -320,7 +338,8 @@ def scale_filter_controller(policy: Controller, robot: str = "favbot", settings:
         a_pol = act_policy(env, state, pol_params, key)
         k_pol = scale_freq_index(a_pol[..., 0], s_map)
         d_pol = (a_pol[..., 1] + 1).astype(jnp.float32) * DURATION_UNIT_S
-        k_search = search_action(tw, mem)
+        k_search, p_search = search_drive(tw, mem)
+        mem = restarted(mem, ~seen & ~mem.seen_once & (p_search < st.restart))
         searching = ~seen if research else ~seen & ~mem.seen_once
         k = jnp.where(searching, k_search, k_pol).astype(jnp.int32)
         d = jnp.where(searching, SEARCH_S, d_pol)

@@ -125,6 +125,24 @@ def test_the_search_drive_turns_the_robot_the_belief_holds(tw):
         assert abs(f - 57 * s) <= 1.5, (s, f)
 
 
+def test_a_belief_with_no_drive_left_to_try_restarts_uniform(tw):
+    """The star behind a robot that no search drive turns far enough: ``search_drive`` gives
+    it no chance, and ``restarted`` forgets what the belief ruled out (only for the stuck
+    episodes); the star ahead on the right: a good chance, and nothing restarts."""
+    mem = _memory(2, tw)
+    behind = np.abs(np.abs(sf.BEARINGS) - math.pi) < 0.1
+    right = np.abs(sf.BEARINGS + 0.8) < 0.1
+    keep = np.zeros(tw.shape[0], bool)
+    keep[:len(sf.S_GRID)] = np.abs(sf.S_GRID - 1.0) <= 0.006                # glass, scale 1
+    cells = jnp.asarray(np.stack([keep[:, None] & behind[None], keep[:, None] & right[None]]))
+    mem = mem._replace(logw=sf._normalise(jnp.where(cells, 0.0, -60.0), (1, 2)))
+    _, p = sf.search_drive(tw, mem)
+    assert float(p[0]) < 0.01 and float(p[1]) > 0.5, p
+    out = sf.restarted(mem, p < 0.02)
+    np.testing.assert_allclose(np.exp(np.asarray(out.logw[0])), 1.0 / mem.logw[0].size, rtol=1e-5)
+    np.testing.assert_array_equal(np.asarray(out.logw[1]), np.asarray(mem.logw[1]))
+
+
 def test_bad_settings_are_refused():
     policy = Controller("p", lambda *a: None, None, act=lambda env, state, params, key: None)
     with pytest.raises(ValueError, match="bearing_deg"):
