@@ -60,7 +60,8 @@ hypothesis out for good) cut -10 %'s never-seen episodes from 23 to 1 but gave 0
 / (drive + 3.6 s of vision) gave -10 % 0.815 (``builds=1``). Restarting the search belief uniform
 only once no drive shows the star with probability 0.02 (``restart=0.02``, with ``builds=8``), so
 that the plan is unchanged until it has run out, gave 0.895 / 0.825 / 0.895 (-10 %: never seen 5
-of 200 instead of 23).
+of 200 instead of 23); on 1,000 episodes 0.882 / 0.807 / 0.910 against 0.856 / 0.813 / 0.910 with
+``builds=8`` alone.
 
 The card is found in a frame by its brightness (pixels 26 grey levels above the median of the top
 three rows, which see the background): its column centroid gives the bearing (0.44 px rms on the
