@@ -2,7 +2,7 @@
 robot's turn against the filter's model of it.
 
     JAX_PLATFORMS=cpu python experiments/scale_filter_diagnosis.py [--robot f0_-10] [--episodes 200]
-        [--seed 1000]
+        [--seed 1000] [--builds 1]
 
 Runs ``ppo-freq-duration`` through ``control.scale_filter`` (default settings) on one held-out
 robot of ``experiments/adaptive.py`` and records, every cycle, the MAP of the posterior's scale
@@ -40,14 +40,18 @@ def main(argv=None) -> dict:
     ap.add_argument("--robot", default="f0_-10", choices=sorted(TRUE_SCALE))
     ap.add_argument("--episodes", type=int, default=200)
     ap.add_argument("--seed", type=int, default=1000)
+    ap.add_argument("--builds", type=int, default=1, help="robots per (floor, scale) hypothesis "
+                    "(control.scale_filter.twist_grid)")
     args = ap.parse_args(argv)
+    if args.builds < 1:
+        ap.error(f"--builds must be >= 1, got {args.builds}")
 
     sys.path.insert(0, "experiments")
     from adaptive import ROBOTS      # the held-out robots (a sibling script, not a package)
 
     true_s = TRUE_SCALE[args.robot]
     policy, pol = policy_controller("ppo-freq-duration")
-    sf = sfm.scale_filter_controller(policy)
+    sf = sfm.scale_filter_controller(policy, builds=args.builds)
     grid = jnp.asarray(sfm.S_GRID)
     log = []
 
@@ -56,7 +60,8 @@ def main(argv=None) -> dict:
 
     def act(env, state, params, key, mem):
         a, mem = sf.act(env, state, params, key, mem)
-        p = jnp.exp(mem.logp).reshape(mem.logp.shape[0], len(sfm.SUBSTRATES), -1).sum(axis=1)
+        p = jnp.exp(mem.logp).reshape(mem.logp.shape[0], len(sfm.SUBSTRATES), len(sfm.S_GRID),
+                                      args.builds).sum(axis=(1, 3))
         jax.debug.callback(record, grid[jnp.argmax(p, axis=1)], jax.vmap(sfm.measure)(state.obs)[0])
         return a, mem
 
@@ -72,7 +77,8 @@ def main(argv=None) -> dict:
     print(f"{args.robot} (true scale {true_s}), {args.episodes} episodes, seed {args.seed}, {m['model']}: "
           f"success {m['success_rate']['mean']:.3f}; failures {int((~succ).sum())}, of which never saw the "
           f"star {int((~succ & ~ever).sum())}")
-    out = {"robot": args.robot, "model": m["model"], "success": m["success_rate"]["mean"], "map_within_tol": {}}
+    out = {"robot": args.robot, "model": m["model"], "builds": args.builds, "success": m["success_rate"]["mean"],
+           "failures": int((~succ).sum()), "never_seen_failures": int((~succ & ~ever).sum()), "map_within_tol": {}}
     for name, mask in (("successes", succ & ever), ("failures that saw the star", ~succ & ever)):
         fr = []
         for e in np.nonzero(mask)[0]:

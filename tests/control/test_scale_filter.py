@@ -176,7 +176,8 @@ def test_the_diagnosis_runs_and_reports_the_map_and_the_turn_rates(load_script):
     model says."""
     ex = load_script("experiments/scale_filter_diagnosis.py")
     out = ex.main(["--robot", "f0_-10", "--episodes", "24"])
-    assert out["model"].startswith("dynamics-")
+    assert out["model"].startswith("dynamics-") and out["builds"] == 1
+    assert 0 <= out["never_seen_failures"] <= out["failures"] <= 24
     fr = [v for v in out["map_within_tol"].values() if v is not None]
     assert fr and all(0.0 <= v <= 1.0 for v in fr)
     assert out["turn_rates"][51]["mean"] < 0 and out["turn_rates"][51]["model"] < 0
