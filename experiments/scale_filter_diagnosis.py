@@ -60,8 +60,7 @@ def main(argv=None) -> dict:
 
     def act(env, state, params, key, mem):
         a, mem = sf.act(env, state, params, key, mem)
-        p = jnp.exp(mem.logp).reshape(mem.logp.shape[0], len(sfm.SUBSTRATES), len(sfm.S_GRID),
-                                      args.builds).sum(axis=(1, 3))
+        p = sfm.scale_marginal(mem.logp, len(sfm.SUBSTRATES), args.builds)
         jax.debug.callback(record, grid[jnp.argmax(p, axis=1)], jax.vmap(sfm.measure)(state.obs)[0])
         return a, mem
 

@@ -113,8 +113,8 @@ START_RANGE_CM = 40.0
 
 class FilterSettings(NamedTuple):
     """The likelihoods' noise levels (rad), passed traced (``scale_filter_controller``'s params:
-    changing one does not recompile), and the two variants' switches, read when the controller is
-    built (a variant that is off is not computed)."""
+    changing one does not recompile), and the variants' switches (``identify``, ``research``,
+    ``restart``), read when the controller is built (a variant that is off is not computed)."""
     sigma_search: float = 0.15      # bearing error of the rotation-only search model
     sigma_pair: float = 0.03        # bearing error of a pair of frames, plus...
     sigma_turn: float = 0.15        # ... this fraction of the predicted rotation
@@ -275,6 +275,12 @@ def search_drive(tw, mem: Memory):
     return ks[jnp.argmax(p, axis=0)], jnp.max(p, axis=0)
 
 
+def scale_marginal(post, n_sub: int, builds: int):
+    """(n, len(S_GRID)) the scale marginal of a posterior ``post`` (n, hypotheses) over (floor,
+    scale, build) hypotheses (``twist_grid``'s order)."""
+    return jnp.exp(post).reshape(post.shape[0], n_sub, len(S_GRID), builds).sum(axis=(1, 3))
+
+
 def restarted(mem: Memory, stuck) -> Memory:
     """``mem`` with the search belief of the ``stuck`` (n,) episodes uniform over every
     (hypothesis, bearing): what they ruled out is forgotten."""
@@ -318,7 +324,7 @@ def scale_filter_controller(policy: Controller, robot: str = "favbot", settings:
     n_h = tw_grid.shape[0]                     # hypotheses: (floor, scale, build), floor-major
     grid = jnp.asarray(S_GRID, jnp.float32)
     act_policy = policy.act
-    identify, research = bool(settings.identify), bool(settings.research)
+    identify, research, restart = bool(settings.identify), bool(settings.research), bool(settings.restart)
 
     def init(n):
         inside = (BEARINGS >= math.radians(lo)) & (BEARINGS <= math.radians(hi))
@@ -333,14 +339,15 @@ def scale_filter_controller(policy: Controller, robot: str = "favbot", settings:
         pol_params, tw, st = params
         seen, ok, b, r = jax.vmap(measure)(state.obs)
         mem, post = filter_step(tw, st, mem, seen, ok, b, r)
-        p = jnp.exp(post).reshape(post.shape[0], n_sub, len(S_GRID), builds).sum(axis=(1, 3))   # scale marginal
+        p = scale_marginal(post, n_sub, builds)
         s_map = grid[jnp.argmax(p, axis=1)]
         conf = jnp.sum(p * (jnp.abs(grid[None] - s_map[:, None]) <= TOL + 1e-6), axis=1)
         a_pol = act_policy(env, state, pol_params, key)
         k_pol = scale_freq_index(a_pol[..., 0], s_map)
         d_pol = (a_pol[..., 1] + 1).astype(jnp.float32) * DURATION_UNIT_S
         k_search, p_search = search_drive(tw, mem)
-        mem = restarted(mem, ~seen & ~mem.seen_once & (p_search < st.restart))
+        if restart:
+            mem = restarted(mem, ~seen & ~mem.seen_once & (p_search < st.restart))
         searching = ~seen if research else ~seen & ~mem.seen_once
         k = jnp.where(searching, k_search, k_pol).astype(jnp.int32)
         d = jnp.where(searching, SEARCH_S, d_pol)
