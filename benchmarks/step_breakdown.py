@@ -9,8 +9,12 @@ batched transition that ``AutoReset`` (training) runs, with the success test onl
 drives that came near their star; inside ``transition`` the random draws,
 ``dynamics.integrate`` (the drive's arcs, with the draws), ``integrate`` + ``first_hit`` (the
 swept-path success test) and ``model.twist_and_bounce`` (the frequency response); and
-``observe`` (the camera frame). Parts overlap (integrate contains the twist), so the
-fractions do not add up to 1. The last line is JSON.
+``observe`` (the camera frame); and ``state handed back``, a jitted identity on the state.
+Parts overlap (integrate contains the twist), so the
+fractions do not add up to 1. Each part is its own jitted call, so a part that returns the env
+state also pays for handing back its 178 arrays (``state handed back``: about 0.9 ms at batch
+512); ``benchmarks/step_ablation.py`` measures the parts' shares inside a rollout. The last
+line is JSON.
 """
 
 from __future__ import annotations
@@ -57,7 +61,8 @@ def main(argv=None) -> int:
              "transition_batch": (env.transition_batch, (sim, act)),
              "draws": (lambda s: env.draws(s), (sim,)), "integrate": (integ, (sim, act)),
              "integrate+first_hit": (hit, (sim, act)), "twist_and_bounce": (twist, (sim, act)),
-             "observe": (env.observe, (sim,))}
+             "observe": (env.observe, (sim,)),
+             "state handed back": (lambda s: s, (sim,))}     # an identity: the cost of returning the state
     secs = {}
     for name, (f, a) in parts.items():
         g = jax.jit(f if name == "transition_batch" else jax.vmap(f))   # batched already

@@ -327,10 +327,14 @@ def scale_filter_controller(policy: Controller, robot: str = "favbot", settings:
     identify, research, restart = bool(settings.identify), bool(settings.research), bool(settings.restart)
 
     def init(n):
+        # normalised here, once, and broadcast after: normalising the broadcast inside a jitted
+        # rollout had XLA constant-fold a reduction over (n, hypotheses, bearings), 25 s a compile
         inside = (BEARINGS >= math.radians(lo)) & (BEARINGS <= math.radians(hi))
-        logw0 = jnp.broadcast_to(jnp.asarray(np.where(inside, 0.0, -30.0), jnp.float32), (n, n_h, N_BEARING))
+        logw0 = np.where(inside, 0.0, -30.0)
+        logw0 = logw0 - (math.log(n_h) + np.log(np.sum(np.exp(logw0))))
         z = jnp.zeros((n,), jnp.float32)
-        return Memory(logw=_normalise(logw0, (1, 2)), pose=jnp.zeros((n, n_h, 3)),
+        return Memory(logw=jnp.broadcast_to(jnp.asarray(logw0, jnp.float32), (n, n_h, N_BEARING)),
+                      pose=jnp.zeros((n, n_h, 3)),
                       anchor_r=jnp.full((n,), START_RANGE_CM, jnp.float32), seen_once=jnp.zeros((n,), bool),
                       logp=jnp.full((n, n_h), -math.log(n_h)), prev_ok=jnp.zeros((n,), bool),
                       prev_b=z, prev_r=z, prev_k=jnp.zeros((n,), jnp.int32), prev_d=z)

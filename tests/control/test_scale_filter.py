@@ -143,6 +143,21 @@ def test_a_belief_with_no_drive_left_to_try_restarts_uniform(tw):
     np.testing.assert_array_equal(np.asarray(out.logw[1]), np.asarray(mem.logw[1]))
 
 
+def test_the_first_belief_is_the_normalised_bearing_prior(tw):
+    """``init_memory``: every episode's belief sums to 1, uniform over the hypotheses and the
+    bearings of the prior, e^-30 below them elsewhere; it equals normalising the broadcast (what
+    the controller did before it normalised once, outside the rollout)."""
+    mem = _memory(3, tw, prior=(-130.0, -30.0))
+    w = np.exp(np.asarray(mem.logw, np.float64))
+    np.testing.assert_allclose(w.sum(axis=(1, 2)), 1.0, rtol=1e-5)
+    inside = (sf.BEARINGS >= math.radians(-130.0)) & (sf.BEARINGS <= math.radians(-30.0))
+    np.testing.assert_allclose(w[:, :, inside], 1.0 / (tw.shape[0] * inside.sum()), rtol=1e-5)
+    assert np.all(w[:, :, ~inside] < 1e-13 * w[:, :, inside].max())
+    old = sf._normalise(jnp.broadcast_to(jnp.asarray(np.where(inside, 0.0, -30.0), jnp.float32),
+                                         mem.logw.shape), (1, 2))
+    np.testing.assert_allclose(np.asarray(mem.logw), np.asarray(old), atol=2e-5)
+
+
 def test_bad_settings_are_refused():
     policy = Controller("p", lambda *a: None, None, act=lambda env, state, params, key: None)
     with pytest.raises(ValueError, match="bearing_deg"):

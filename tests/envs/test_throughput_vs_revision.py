@@ -1,0 +1,40 @@
+"""``benchmarks/throughput_vs_revision.py``: its refusals (the timing itself is a benchmark, not a
+test: it compiles two trees' envs and times them)."""
+
+from __future__ import annotations
+
+import pytest
+
+
+def test_a_bad_revision_or_round_count_is_refused(load_script, capsys):
+    bench = load_script("benchmarks/throughput_vs_revision.py")
+    with pytest.raises(SystemExit):
+        bench.main(["--rev", "no-such-commit-xyz"])
+    assert "--rev 'no-such-commit-xyz' is not a commit" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        bench.main(["--rounds", "0"])
+    assert "--rounds must be >= 1, got 0" in capsys.readouterr().err
+
+
+def test_the_default_revision_is_a_commit_before_the_step_size_free_drives(load_script):
+    """The default ``--rev`` names a commit of this repository whose env config has no
+    ``substep_s`` yet (dynamics revision 1)."""
+    import subprocess
+
+    bench = load_script("benchmarks/throughput_vs_revision.py")
+    have = subprocess.run(["git", "cat-file", "-e", f"{bench.DEFAULT_REV}^{{commit}}"], cwd=bench.ROOT,
+                          capture_output=True, text=True)
+    if have.returncode != 0:
+        pytest.skip(f"{bench.DEFAULT_REV} is not in this checkout (not a git clone, or a shallow one)")
+    res = subprocess.run(["git", "show", f"{bench.DEFAULT_REV}:favbot_rl/envs/config.py"], cwd=bench.ROOT,
+                         capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    assert "substep_s" not in res.stdout and "class EnvConfig" in res.stdout
+
+
+def test_the_step_ablation_refuses_bad_sizes(load_script, capsys):
+    bench = load_script("benchmarks/step_ablation.py")
+    for flag in ("--batch", "--steps", "--rounds"):
+        with pytest.raises(SystemExit):
+            bench.main([flag, "0"])
+        assert f"{flag} must be >= 1, got 0" in capsys.readouterr().err
