@@ -257,6 +257,15 @@ def steps() -> list[Step]:
                                      "experiments/results/adaptive/filter-glass"],),
              (Json("experiments/results/adaptive/filter-glass/results.json", ("meta", "model")),),
              needs=(*policies, "adaptive"), minutes=10),
+        Step("scale-filter-builds8", ([PY, "experiments/scale_filter.py", "--builds", "8", "--out",
+                                       "experiments/results/adaptive/filter-builds8"],),
+             (Json("experiments/results/adaptive/filter-builds8/results.json", ("meta", "model")),),
+             needs=(*policies, "adaptive"), minutes=60),
+        Step("scale-filter-builds8-restart", ([PY, "experiments/scale_filter.py", "--builds", "8", "--set",
+                                               "restart=0.02", "--out",
+                                               "experiments/results/adaptive/filter-builds8-restart"],),
+             (Json("experiments/results/adaptive/filter-builds8-restart/results.json", ("meta", "model")),),
+             needs=(*policies, "adaptive"), minutes=50),
     ]
     return out
 

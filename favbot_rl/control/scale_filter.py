@@ -61,7 +61,8 @@ hypothesis out for good) cut -10 %'s never-seen episodes from 23 to 1 but gave 0
 only once no drive shows the star with probability 0.02 (``restart=0.02``, with ``builds=8``), so
 that the plan is unchanged until it has run out, gave 0.895 / 0.825 / 0.895 (-10 %: never seen 5
 of 200 instead of 23); on 1,000 episodes 0.882 / 0.807 / 0.910 against 0.856 / 0.813 / 0.910 with
-``builds=8`` alone.
+``builds=8`` alone; on 1,000 episodes x 3 policy seeds 0.872 / 0.814 / 0.900 against 0.849 / 0.818 /
+0.900, Teflon 0.249 both (``experiments/results/adaptive/filter-builds8-restart``).
 
 The card is found in a frame by its brightness (pixels 26 grey levels above the median of the top
 three rows, which see the background): its column centroid gives the bearing (0.44 px rms on the
