@@ -4,10 +4,10 @@ replaced by a cheap stand-in, against the whole step, in one process.
     JAX_PLATFORMS=cpu python benchmarks/step_ablation.py [--batch 1024] [--steps 64] [--rounds 4]
 
 ``benchmarks/step_breakdown.py`` times each part as its own jitted call, so a part that returns
-the env state also pays for handing back its 178 arrays (at batch 512 a jitted identity on the
-state takes about 0.9 ms, half a step). Here every variant is a whole ``AutoReset`` rollout of
-``--steps`` steps in ``jit`` + ``lax.scan`` (one device, random actions, as
-``benchmarks/throughput.py``), and the part's share is ``1 - rate(whole) / rate(without it)``:
+the env state also pays for handing back its 178 arrays (``state handed back`` there, a jitted
+identity on the state: 0.28x a step at batch 512 in one run). Here every variant is a whole
+``AutoReset`` rollout of ``--steps`` steps in ``jit`` + ``lax.scan`` (one device, random actions,
+as ``benchmarks/throughput.py``), and the part's share is ``1 - rate(whole) / rate(without it)``:
 - ``camera``: ``observe`` returns a constant frame (plus the step count, so it is not folded away);
 - ``fresh scenarios``: finished episodes keep their state instead of a new scenario;
 - ``swept-path test``: ``first_hit`` is not run (no drive reaches the star).

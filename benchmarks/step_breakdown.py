@@ -10,11 +10,11 @@ drives that came near their star; inside ``transition`` the random draws,
 ``dynamics.integrate`` (the drive's arcs, with the draws), ``integrate`` + ``first_hit`` (the
 swept-path success test) and ``model.twist_and_bounce`` (the frequency response); and
 ``observe`` (the camera frame); and ``state handed back``, a jitted identity on the state.
-Parts overlap (integrate contains the twist), so the
-fractions do not add up to 1. Each part is its own jitted call, so a part that returns the env
-state also pays for handing back its 178 arrays (``state handed back``: about 0.9 ms at batch
-512); ``benchmarks/step_ablation.py`` measures the parts' shares inside a rollout. The last
-line is JSON.
+Parts overlap (integrate contains the twist), so the fractions do not add up to 1. Each part is
+its own jitted call, so a part that returns the env state also pays for handing back its 178
+arrays (``state handed back``: 0.34 ms, 0.28x a step, at batch 512 in one run);
+``benchmarks/step_ablation.py`` measures the parts' shares inside a rollout. The last line is
+JSON.
 """
 
 from __future__ import annotations
