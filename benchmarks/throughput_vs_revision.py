@@ -73,6 +73,9 @@ def main(argv=None) -> dict:
     if sha.returncode != 0:
         ap.error(f"--rev {args.rev!r} is not a commit of this repository")
     head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT,
+                           capture_output=True, text=True).stdout.strip()
+    head += " + uncommitted changes" if dirty else ""
     rounds = []
     with tempfile.TemporaryDirectory(prefix="favbot-rev-") as tmp:
         tree = Path(tmp) / "tree"
