@@ -11,11 +11,8 @@ as ``benchmarks/throughput.py``), and the part's share is ``1 - rate(whole) / ra
 - ``camera``: ``observe`` returns a constant frame (plus the step count, so it is not folded away);
 - ``fresh scenarios``: finished episodes keep their state instead of a new scenario;
 - ``swept-path test``: ``first_hit`` is not run (no drive reaches the star);
-- ``bearing metric``: the star's bearing in every step's metrics is 0.
-And one variant that costs more: ``jnp bearing``, the bearing metric with ``jnp.arctan2``,
-``jnp.sin`` and ``jnp.cos`` (``camera.bearing`` before it took ``physics.fastmath``'s), printed as
-its rate over the whole step's. The rounds alternate the variants; each keeps its best
-round. The last line is JSON.
+- ``bearing metric``: the star's bearing in every step's metrics (``camera.bearing``) is 0.
+The rounds alternate the variants; each keeps its best round. The last line is JSON.
 """
 
 from __future__ import annotations
@@ -60,12 +57,6 @@ def main(argv=None) -> dict:
         def metrics_of(self, sim, **extra):
             return {**super().metrics_of(sim, **extra), "bearing_rad": 0.0 * sim.time}
 
-    class JnpBearing(FavbotEnv):
-        def metrics_of(self, sim, **extra):
-            tgt = self.target(sim)
-            ang = jnp.arctan2(tgt[1] - sim.pose[1], tgt[0] - sim.pose[0]) - sim.pose[2]
-            return {**super().metrics_of(sim, **extra), "bearing_rad": jnp.arctan2(jnp.sin(ang), jnp.cos(ang))}
-
     class NoFresh(AutoReset):
         def fresh_sims(self, done, keys, sim):
             return sim
@@ -73,7 +64,7 @@ def main(argv=None) -> dict:
     cfg = EnvConfig()
     variants = {"whole step": AutoReset(FavbotEnv(cfg), n), "camera": AutoReset(NoCamera(cfg), n),
                 "fresh scenarios": NoFresh(FavbotEnv(cfg), n), "swept-path test": AutoReset(NoHit(cfg), n),
-                "bearing metric": AutoReset(NoBearing(cfg), n), "jnp bearing": AutoReset(JnpBearing(cfg), n)}
+                "bearing metric": AutoReset(NoBearing(cfg), n)}
 
     def rollout(ar):
         nvec = ar.env.action_nvec
@@ -97,16 +88,12 @@ def main(argv=None) -> dict:
             jax.block_until_ready(roll(jax.random.PRNGKey(r + 1)))
             best[name] = max(best[name], n * steps / (time.perf_counter() - t0))
     whole = best["whole step"]
-    share = {name: 1.0 - whole / rate for name, rate in best.items() if name not in ("whole step", "jnp bearing")}
-    jnp_rate = best["jnp bearing"] / whole
+    share = {name: 1.0 - whole / rate for name, rate in best.items() if name != "whole step"}
     print(f"whole step           {whole / 1e3:8.1f} k env-steps/s (batch {n}, one device)")
     for name, f in share.items():
         print(f"without the {name:17s} {best[name] / 1e3:8.1f} k env-steps/s: {100 * f:5.1f} % of a step")
-    print(f"with jnp's arctan2 / sin / cos in the bearing metric: {best['jnp bearing'] / 1e3:8.1f} k env-steps/s "
-          f"({jnp_rate:.2f}x the whole step's rate)")
     out = {"batch": n, "steps": steps, "rounds": args.rounds,
-           "steps_per_s": {k: round(v) for k, v in best.items()}, "share": {k: round(v, 3) for k, v in share.items()},
-           "jnp_bearing_rate_ratio": round(jnp_rate, 3)}
+           "steps_per_s": {k: round(v) for k, v in best.items()}, "share": {k: round(v, 3) for k, v in share.items()}}
     print(json.dumps(out))
     return out
 

@@ -7,20 +7,13 @@ import jax.numpy as jnp
 
 from favbot_rl.camera.geometry import EDGE_ON_CM, _dot, camera_axes, target_plane
 from favbot_rl.camera.params import CameraParams, CameraStatic
-from favbot_rl.physics.fastmath import atan2, sincos
 
 
 def bearing(pose, target):
-    """Signed angle (rad, CCW positive, in [-pi, pi]) of the target seen from the robot centre.
-
-    ``physics.fastmath``'s ``atan2`` and ``sincos``, not ``jnp``'s: XLA:CPU calls those one value
-    at a time (``benchmarks/fastmath_bench.py``), and every env step takes this angle for its
-    metrics. The step's gain is inside this machine's noise: with the ``jnp`` ones it ran at 0.94x
-    and 1.07x the rate in two rollouts (``benchmarks/step_ablation.py``, its ``jnp bearing`` row)."""
+    """Signed angle (rad, CCW positive) of the target seen from the robot centre."""
     pose, target = jnp.asarray(pose), jnp.asarray(target)
-    ang = atan2(target[1] - pose[1], target[0] - pose[0]) - pose[2]
-    c, s = sincos(ang)
-    return atan2(s, c)
+    ang = jnp.arctan2(target[1] - pose[1], target[0] - pose[0]) - pose[2]
+    return jnp.arctan2(jnp.sin(ang), jnp.cos(ang))
 
 
 def project_centre(pose, target, params: CameraParams, static: CameraStatic = CameraStatic()):
