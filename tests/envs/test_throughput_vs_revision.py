@@ -3,6 +3,8 @@ test: it compiles two trees' envs and times them)."""
 
 from __future__ import annotations
 
+import subprocess
+
 import pytest
 
 
@@ -19,8 +21,6 @@ def test_a_bad_revision_or_round_count_is_refused(load_script, capsys):
 def test_the_default_revision_is_a_commit_before_the_step_size_free_drives(load_script):
     """The default ``--rev`` names a commit of this repository whose env config has no
     ``substep_s`` yet (dynamics revision 1)."""
-    import subprocess
-
     bench = load_script("benchmarks/throughput_vs_revision.py")
     have = subprocess.run(["git", "cat-file", "-e", f"{bench.DEFAULT_REV}^{{commit}}"], cwd=bench.ROOT,
                           capture_output=True, text=True)
