@@ -1,19 +1,24 @@
 """Env throughput of this tree against an earlier revision's, timed by the same code on the same
 machine (issue 12: "keep the env at or above today's throughput").
 
-    JAX_PLATFORMS=cpu python benchmarks/throughput_vs_revision.py [--rev 3387abd] [--rounds 3]
+    JAX_PLATFORMS=cpu python benchmarks/throughput_vs_revision.py [--rev 3387abd] [--rounds 20]
 
 The ratio to the numpy twin (``benchmarks/throughput.py``) moves with the machine: the twin is a
 Python loop, the JAX side a vectorised batch, and they do not speed up alike. The same commit gave
 ratios of 405-670 on this project's machines. This script compares the JAX side alone. It checks
 out ``--rev`` (default ``3387abd``, the house move: the last commit before the step-size-free
-drives) into a temporary git worktree. Then, alternating the two trees for ``--rounds`` rounds,
-it runs ``throughput.jax_rate`` (``AutoReset(FavbotEnv(), n)``, random actions, the rollout in
-``jit`` + ``lax.scan`` sharded over 2 host devices, the best of three rollouts) in a fresh process
-whose ``favbot_rl`` is that tree's. Both trees are timed by this tree's timing code: it uses only
-the API they share (``FavbotEnv``, ``AutoReset``, ``EnvConfig``, ``action_nvec``). It prints each
-round's env-steps/s and ratio (this tree / ``--rev``, best of batch 1024 and 4096). The last line
-is JSON with every round and the median ratio. The worktree is removed at the end.
+drives) into a temporary git worktree and starts one worker process per tree, whose
+``favbot_rl`` is that tree's (checked). Each compiles this tree's ``throughput.make_rollout``
+(``AutoReset(FavbotEnv(), n)``, random actions, the rollout in ``jit`` + ``lax.scan`` sharded
+over 2 host devices) at batch 1024 and 4096 once. Both trees are timed by this tree's timing code,
+which uses only the API they share (``FavbotEnv``, ``AutoReset``, ``EnvConfig``, ``action_nvec``).
+Then for ``--rounds`` rounds the two workers each time one rollout per batch size, back to back
+(the first of them alternating), and the round's ratio is this tree's rate over ``--rev``'s (the
+better batch size of each). On a shared machine the load changes over seconds: the earlier
+version, a fresh process per tree and round, gave ratios of 0.63-1.11 for one tree within an
+hour; paired back-to-back timings and the median over many rounds are what resolve a change of
+10 %. It prints each round, the median ratio with its quartiles, and the best rate of each tree
+against the other's; the last line is JSON with every round. The worktree is removed at the end.
 """
 
 from __future__ import annotations
@@ -32,37 +37,69 @@ ROOT = HERE.parent
 #: the house move: the last revision before the step-size-free drives (issue 12's "today")
 DEFAULT_REV = "3387abd"
 
-_SNIPPET = """
-import importlib.util, json, sys
+_WORKER = """
+import importlib.util, json, sys, time
 spec = importlib.util.spec_from_file_location("throughput", sys.argv[1])
 tp = importlib.util.module_from_spec(spec); spec.loader.exec_module(tp)
 tp._setup(int(sys.argv[3]))
+import jax
 from favbot_rl.envs.config import EnvConfig
 import favbot_rl
-out = {"favbot_rl": favbot_rl.__file__}
-for n in (1024, 4096):
-    out[str(n)] = tp.jax_rate(EnvConfig(), n, int(sys.argv[2]), int(sys.argv[3]))[0]
-print(json.dumps(out))
+steps, batches = int(sys.argv[2]), (1024, 4096)
+rolls = {n: tp.make_rollout(EnvConfig(), n, steps, int(sys.argv[3])) for n in batches}
+for n in batches:
+    jax.block_until_ready(rolls[n](jax.random.PRNGKey(0)))          # compile
+print(json.dumps({"favbot_rl": favbot_rl.__file__}), flush=True)
+seed = 0
+for line in sys.stdin:                     # one line per timing: one rollout per batch size
+    seed += 1
+    out = {}
+    for n in batches:
+        t0 = time.perf_counter()
+        jax.block_until_ready(rolls[n](jax.random.PRNGKey(seed)))
+        out[str(n)] = n * steps / (time.perf_counter() - t0)
+    print(json.dumps(out), flush=True)
 """
 
 
-def time_tree(tree: Path, steps: int, devices: int) -> dict:
-    """env-steps/s at batch 1024 and 4096 with ``tree``'s ``favbot_rl``, timed in a fresh process."""
-    env = {**os.environ, "PYTHONPATH": str(tree), "JAX_PLATFORMS": os.environ.get("JAX_PLATFORMS", "cpu")}
-    res = subprocess.run([sys.executable, "-c", _SNIPPET, str(HERE / "throughput.py"), str(steps), str(devices)],
-                         cwd=tree, env=env, capture_output=True, text=True)
-    if res.returncode != 0:
-        raise RuntimeError(f"timing {tree} failed (rc {res.returncode}):\n{res.stderr[-2000:]}")
-    out = json.loads(res.stdout.strip().splitlines()[-1])
-    if Path(out["favbot_rl"]).resolve().parent.parent != tree.resolve():
-        raise RuntimeError(f"timing {tree} imported favbot_rl from {out['favbot_rl']}, not from that tree")
-    return {"1024": out["1024"], "4096": out["4096"], "best": max(out["1024"], out["4096"])}
+class Worker:
+    """A process with ``tree``'s ``favbot_rl`` that compiles ``throughput.make_rollout`` at batch
+    1024 and 4096 once, then times one rollout of each per ``time()``."""
+
+    def __init__(self, tree: Path, steps: int, devices: int):
+        env = {**os.environ, "PYTHONPATH": str(tree), "JAX_PLATFORMS": os.environ.get("JAX_PLATFORMS", "cpu")}
+        self.tree = tree
+        self.proc = subprocess.Popen([sys.executable, "-c", _WORKER, str(HERE / "throughput.py"), str(steps),
+                                      str(devices)], cwd=tree, env=env, stdin=subprocess.PIPE,
+                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        first = self._read()
+        if Path(first["favbot_rl"]).resolve().parent.parent != tree.resolve():
+            raise RuntimeError(f"timing {tree} imported favbot_rl from {first['favbot_rl']}, not from that tree")
+
+    def _read(self) -> dict:
+        line = self.proc.stdout.readline()
+        if not line:
+            self.proc.wait()
+            raise RuntimeError(f"timing {self.tree} failed (rc {self.proc.returncode}):\n{self.proc.stderr.read()[-2000:]}")
+        return json.loads(line)
+
+    def time(self) -> dict:
+        """env-steps/s of one rollout at batch 1024 and at 4096, and the better of the two."""
+        self.proc.stdin.write("time\n")
+        self.proc.stdin.flush()
+        out = self._read()
+        return {**out, "best": max(out["1024"], out["4096"])}
+
+    def close(self):
+        if self.proc.poll() is None:
+            self.proc.stdin.close()
+            self.proc.wait(timeout=60)
 
 
 def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--rev", default=DEFAULT_REV, help="the revision to compare with (git commit-ish)")
-    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--rounds", type=int, default=20)
     ap.add_argument("--steps", type=int, default=64, help="scan length per rollout")
     ap.add_argument("--devices", type=int, default=2)
     args = ap.parse_args(argv)
@@ -80,18 +117,29 @@ def main(argv=None) -> dict:
     with tempfile.TemporaryDirectory(prefix="favbot-rev-") as tmp:
         tree = Path(tmp) / "tree"
         subprocess.run(["git", "worktree", "add", "--detach", "-q", str(tree), sha.stdout.strip()], cwd=ROOT, check=True)
+        workers = []
         try:
+            workers = [Worker(tree, args.steps, args.devices), Worker(ROOT, args.steps, args.devices)]
             for r in range(args.rounds):
-                old = time_tree(tree, args.steps, args.devices)
-                new = time_tree(ROOT, args.steps, args.devices)
+                # alternate which tree goes first, so a drift in load hits both alike
+                pair = workers if r % 2 == 0 else workers[::-1]
+                timed = {w.tree: w.time() for w in pair}
+                old, new = timed[tree], timed[ROOT]
                 ratio = new["best"] / old["best"]
                 rounds.append({"rev": old, "head": new, "ratio": ratio})
                 print(f"round {r + 1}: {args.rev} {old['best']:,.0f} env-steps/s, {head} (this tree) "
                       f"{new['best']:,.0f} env-steps/s, ratio {ratio:.3f}", flush=True)
         finally:
+            for w in workers:
+                w.close()
             subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=ROOT, check=False)
-    out = {"rev": args.rev, "head": head, "devices": args.devices, "steps": args.steps,
-           "rounds": rounds, "median_ratio": round(statistics.median(r["ratio"] for r in rounds), 3)}
+    ratios = sorted(r["ratio"] for r in rounds)
+    out = {"rev": args.rev, "head": head, "devices": args.devices, "steps": args.steps, "rounds": rounds,
+           "median_ratio": round(statistics.median(ratios), 3),
+           "quartiles": [round(q, 3) for q in (statistics.quantiles(ratios, n=4) if len(ratios) > 1 else ratios * 3)],
+           "best_ratio": round(max(r["head"]["best"] for r in rounds) / max(r["rev"]["best"] for r in rounds), 3)}
+    print(f"median ratio {out['median_ratio']:.3f} (quartiles {out['quartiles'][0]:.3f}-{out['quartiles'][2]:.3f}), "
+          f"best against best {out['best_ratio']:.3f}")
     print(json.dumps(out))
     return out
 

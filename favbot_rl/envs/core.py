@@ -18,7 +18,7 @@ from flax import struct
 from favbot_rl import camera
 from favbot_rl.actuation import ACTION_NVEC, decode_action
 from favbot_rl.config import ConfigError
-from favbot_rl.envs.batch import where_compacted
+from favbot_rl.envs.batch import default_caps, where_compacted
 from favbot_rl.envs.brax_base import Env, State
 from favbot_rl.envs.config import OBS_VECTOR_SIZE, EnvConfig
 from favbot_rl.envs.params import EnvParams, EnvStatic
@@ -47,6 +47,11 @@ def hit_caps(num_envs: int) -> tuple[int, ...]:
     and 1/4 of the envs (random actions bring about 1 % of the drives near the star, the
     shipped ``ppo-freq-duration`` 18 %), none under 8 (not worth its compile)."""
     return tuple(sorted({c for c in (num_envs // 32, num_envs // 8, num_envs // 4) if c >= 8} - {num_envs}))
+
+
+#: kick slots of ``transition_batch``'s first pass; the drives that use all of them (about 1 %
+#: of random actions, 9 kHz for 5 s in 24 %) run again with ``kick_slots``
+FIRST_KICK_SLOTS = 4
 
 
 @struct.dataclass
@@ -232,24 +237,34 @@ class FavbotEnv(Env):
         base.update(extra)
         return {k: jnp.asarray(v, jnp.float32) for k, v in base.items()}
 
-    def draws(self, sim: Sim) -> tuple[dynamics.Draws, jnp.ndarray, jnp.ndarray]:
+    def draws(self, sim: Sim, slots: int | None = None) -> tuple[dynamics.Draws, jnp.ndarray, jnp.ndarray]:
         """This step's random numbers: the drive's (``dynamics.Draws``), the idle speed
         normal and the vision-time normal. A counter hash of (episode seed, step): the PRNG
-        is the bound on CPU, so no key is split in the hot path."""
+        is the bound on CPU, so no key is split in the hot path. ``slots`` (static): only the
+        first ``slots`` kicks of each piece, the same numbers as theirs among all ``kick_slots``."""
         n, k = self.static.pieces, self.static.kick_slots
+        s = k if slots is None else min(slots, k)
         cut = np.cumsum([n * dynamics.N_PIECE_NORMALS, n * k, n * dynamics.N_CONTACT_NORMALS, 1])
-        z = fastrng.normals(sim.seed, sim.steps, int(cut[-1]) + 1)
-        gaps = -jnp.log1p(-fastrng.uniforms(sim.seed, sim.steps, n * k, stream=1))
-        draws = dynamics.Draws(normals=z[:cut[0]].reshape(n, dynamics.N_PIECE_NORMALS),
-                               gaps=gaps.reshape(n, k), kicks=z[cut[0]:cut[1]].reshape(n, k),
-                               contacts=z[cut[1]:cut[2]].reshape(n, dynamics.N_CONTACT_NORMALS))
-        return draws, z[cut[2]], z[cut[3]]
+        kick_at = (np.arange(n)[:, None] * k + np.arange(s)[None, :]).reshape(-1)
+        at = np.concatenate([np.arange(cut[0]), cut[0] + kick_at, np.arange(cut[1], cut[3] + 1)])
+        z = fastrng.normals(sim.seed, sim.steps, at)
+        gaps = -jnp.log1p(-fastrng.uniforms(sim.seed, sim.steps, kick_at, stream=1))
+        c0, c1 = int(cut[0]), int(cut[0]) + n * s
+        c2 = c1 + n * dynamics.N_CONTACT_NORMALS
+        draws = dynamics.Draws(normals=z[:c0].reshape(n, dynamics.N_PIECE_NORMALS),
+                               gaps=gaps.reshape(n, s), kicks=z[c0:c1].reshape(n, s),
+                               contacts=z[c1:c2].reshape(n, dynamics.N_CONTACT_NORMALS))
+        return draws, z[c2], z[c2 + 1]
 
-    def drive(self, sim: Sim, action) -> Drive:
-        """The drive of one control cycle, before the success test (``transition``)."""
+    def drive(self, sim: Sim, action, slots: int | None = None) -> Drive:
+        """The drive of one control cycle, before the success test (``transition``).
+
+        ``slots`` (static, default ``kick_slots``): draw only the first ``slots`` kicks of each
+        piece, the others' draws unused. Where fewer kicks than that came (``saturated``
+        is False) the drive is the full one, arc for arc, with its unused arcs left off."""
         prm = sim.params
         freq, dur, invalid = self.decode_action(action, prm)
-        draws, z_idle, z_vis = self.draws(sim)
+        draws, z_idle, z_vis = self.draws(sim, slots)
         key, k_next = jax.random.split(sim.key)
         h, start = dynamics.drive_pieces(dur, self.static.substep_s, self.static.pieces)
         end, ns, _, path = dynamics.integrate(sim.pose, sim.noise, freq, h, start, sim.robot,
@@ -301,15 +316,30 @@ class FavbotEnv(Env):
         into ``caps`` (default ``hit_caps``; ``batch.where_compacted``). The same
         transitions as ``vmap(transition)`` (float32 rounding aside; tested). The test's
         arccos and atan2s were about a third of a step's time (``benchmarks/throughput.py``)."""
-        d = jax.vmap(self.drive)(sims, actions)
+        slots = min(FIRST_KICK_SLOTS, self.static.kick_slots)
+        two_tier = slots < self.static.kick_slots
+        d = jax.vmap(functools.partial(self.drive, slots=slots))(sims, actions)
         radius = sims.params.success_radius_cm
-        near = jax.vmap(dynamics.may_hit)(d.path, d.star, radius)
-        near = near if live is None else near & live
-        n = near.shape[0]
-        none = (jnp.zeros((n,), bool), jnp.zeros((n,), d.end.dtype), d.end)
+        n = radius.shape[0]
+        live = jnp.ones((n,), bool) if live is None else live
+        near = jax.vmap(dynamics.may_hit)(d.path, d.star, radius) & live
+        redo = jax.vmap(functools.partial(dynamics.saturated, slots=slots))(d.path) if two_tier else None
+        caps = hit_caps(n) if caps is None else caps
         test = functools.partial(dynamics.first_hit, exact=self.static.exact_hit)
-        hit = where_compacted(near, test, (d.path, d.star, radius), none,
-                              hit_caps(n) if caps is None else caps)
+        none = (jnp.zeros((n,), bool), jnp.zeros((n,), d.end.dtype), d.end)
+        hit = where_compacted(near & ~redo if two_tier else near, test, (d.path, d.star, radius), none, caps)
+        d = d._replace(path=None)
+        if two_tier:
+            # the drives that used every slot: again with all of them, and their swept-path test
+            def full(sim, action, live_i):
+                e = self.drive(sim, action)
+                r = sim.params.success_radius_cm
+                got = test(e.path, e.star, r)
+                near_i = dynamics.may_hit(e.path, e.star, r) & live_i
+                hit_i = jax.tree_util.tree_map(lambda x, y: jnp.where(near_i, x, y), got,
+                                               (jnp.bool_(False), jnp.zeros((), e.end.dtype), e.end))
+                return e._replace(path=None), hit_i
+            d, hit = where_compacted(redo, full, (sims, actions, live), (d, hit), default_caps(n))
         return jax.vmap(self.conclude)(sims, d, hit)
 
     # ----------------------------------------------------------------- brax API

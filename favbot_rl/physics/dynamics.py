@@ -386,6 +386,14 @@ def _near_straight_entry(q, wx, wy, omega, g, radius):
     return hit, u
 
 
+def saturated(path: Path, slots: int):
+    """Whether some piece of a drive integrated with ``slots`` kick slots used all of them
+    (then a later kick may have been left off); where not, the drive is the one with more
+    slots, arc for arc (the extra arcs have length 0). A piece's last arc has a positive
+    length exactly when its last slot's kick came before the piece's end."""
+    return jnp.any(path.length.reshape(-1, slots + 1)[:, -1] > 0.0)
+
+
 def may_hit(path: Path, point, radius):
     """Whether ``first_hit(path, point, radius)`` can report a hit: a conservative screen, a
     few multiplies per arc against ``first_hit``'s arccos, two atan2 and two passes.

@@ -26,22 +26,26 @@ def fmix32(h):
     return h ^ (h >> 16)
 
 
-def words(seed, step, n: int, stream: int = 0):
-    """``n`` pseudo-random uint32 words for (seed, step, stream)."""
+def words(seed, step, n, stream: int = 0):
+    """Pseudo-random uint32 words for (seed, step, stream): ``n`` of them, or with ``n`` an
+    index array (numpy, static) the words at those indices, the same numbers whichever asks."""
     seed = jnp.asarray(seed, jnp.uint32)
     base = fmix32(seed ^ (jnp.asarray(step, jnp.uint32) * GOLDEN + jnp.uint32(stream) * _C2))
-    idx = jnp.arange(n, dtype=jnp.uint32) * _C1
+    at = np.arange(n) if np.isscalar(n) else np.asarray(n)
+    idx = jnp.asarray(at.astype(np.uint32) * _C1)
     return fmix32(fmix32(base + idx) ^ seed)
 
 
-def normals(seed, step, n: int, stream: int = 0):
-    """``n`` approximately standard-normal float32 (Irwin-Hall of 4 uniforms)."""
-    w = words(seed, step, 2 * n, stream).reshape(n, 2)
+def normals(seed, step, n, stream: int = 0):
+    """Approximately standard-normal float32 (Irwin-Hall of 4 uniforms): ``n`` of them, or
+    the ones at the indices ``n`` (as ``words``)."""
+    at = np.arange(n) if np.isscalar(n) else np.asarray(n)
+    w = words(seed, step, np.stack([2 * at, 2 * at + 1], -1).reshape(-1), stream).reshape(at.size, 2)
     lo, hi = w & jnp.uint32(0xFFFF), w >> 16
     s = (lo[:, 0] + hi[:, 0] + lo[:, 1] + hi[:, 1]).astype(jnp.float32)
     return (s - 2.0 * 65535.0) * (np.sqrt(3.0) / 65536.0)
 
 
-def uniforms(seed, step, n: int, stream: int = 0):
-    """``n`` float32 uniforms in [0, 1)."""
+def uniforms(seed, step, n, stream: int = 0):
+    """Float32 uniforms in [0, 1): ``n`` of them, or the ones at the indices ``n`` (as ``words``)."""
     return (words(seed, step, n, stream) >> 8).astype(jnp.float32) * np.float32(1.0 / (1 << 24))

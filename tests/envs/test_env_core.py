@@ -223,3 +223,24 @@ def test_obs_finite_and_metrics_present(batched):
     assert np.all(np.isfinite(rew))
     for key in ("distance_cm", "bearing_rad", "time_s", "energy_j", "success", "freq_khz"):
         assert key in state.metrics and np.all(np.isfinite(np.asarray(state.metrics[key])))
+
+
+def test_a_step_draws_the_same_numbers_whichever_kick_slots_it_asks_for():
+    """``draws(sim, slots)`` gives the first ``slots`` kicks of each piece of ``draws(sim)`` and
+    all its other numbers, bit for bit (the counter hash is indexed, not sequential), with
+    several pieces per drive too; and ``fastrng`` at an index array gives its numbers there."""
+    from favbot_rl.physics import fastrng
+
+    for substep in (5.0, 0.7):
+        e = FavbotEnv(EnvConfig(action_mode="duration", substep_s=substep))
+        sims = jax.vmap(e.reset_sim)(jax.random.split(jax.random.PRNGKey(1), 8))
+        sims = sims.replace(steps=sims.steps + jnp.arange(8))
+        (whole, idle, vis), (few, idle3, vis3) = jax.vmap(e.draws)(sims), jax.vmap(lambda s: e.draws(s, 3))(sims)
+        assert whole.gaps.shape[1:] == (e.static.pieces, e.static.kick_slots) and few.gaps.shape[2] == 3
+        for a, b in ((few.gaps, whole.gaps[..., :3]), (few.kicks, whole.kicks[..., :3]), (few.normals, whole.normals),
+                     (few.contacts, whole.contacts), (idle3, idle), (vis3, vis)):
+            np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+        assert len(np.unique(np.asarray(whole.kicks))) > 0.99 * whole.kicks.size    # not one number repeated
+    at = np.array([5, 0, 17])
+    for fn in (fastrng.normals, fastrng.uniforms, fastrng.words):
+        np.testing.assert_array_equal(np.asarray(fn(7, 3, at, stream=1)), np.asarray(fn(7, 3, 18, stream=1))[at])

@@ -115,3 +115,74 @@ def test_transition_batch_is_vmapped_transition(mode, tmp_path):
         touched = np.asarray(got.metrics["touched"]) > 0
         assert not touched[1::2].any()
         np.testing.assert_array_equal(touched[::2], np.asarray(want.metrics["touched"])[::2] > 0)
+
+
+def test_transition_batch_drives_again_what_used_every_first_pass_kick_slot():
+    """``transition_batch`` drives with ``FIRST_KICK_SLOTS`` kick slots first and again, with all
+    ``kick_slots``, where a drive used every one of them: on every path of that switch (none, a
+    few compacted, more than its caps hold) the transitions are ``vmap(transition)``'s, and the
+    drives with more kicks than the first pass holds are among them (9 kHz for 5 s, the kickiest
+    drive, about 2.5 kicks on average)."""
+    from favbot_rl.envs import core
+    from favbot_rl.physics import dynamics
+
+    env = FavbotEnv(EnvConfig(action_mode="duration"))
+    n, slots = 32, core.FIRST_KICK_SLOTS
+    assert slots < env.static.kick_slots
+    sims = jax.jit(jax.vmap(env.reset_sim))(jax.random.split(jax.random.PRNGKey(7), n))
+    full = jax.jit(jax.vmap(env.transition))
+    batched = jax.jit(env.transition_batch)
+    kicks = jax.jit(jax.vmap(lambda s, a: jnp.sum(env.drive(s, a).path.length > 0) - 1))
+    used_all = jax.jit(jax.vmap(lambda s, a: dynamics.saturated(env.drive(s, a, slots=slots).path, slots)))
+    seen = set()
+    for kicky in (0, 3, n):
+        # 9 kHz (index 8) for 5 s on the first `kicky` envs, 1 kHz for 0.1 s on the others
+        act = jnp.asarray(np.where((np.arange(n) < kicky)[:, None], [8, 49], [0, 0]), jnp.int32)
+        for step in range(3):
+            s = sims.replace(steps=sims.steps + step)
+            redo = np.asarray(used_all(s, act))
+            np.testing.assert_array_equal(redo, np.asarray(kicks(s, act)) >= slots)
+            caps = core.default_caps(n)
+            seen.add(0 if not redo.any() else "compacted" if redo.sum() <= max(caps) else "all")
+            _leaves_match(full(s, act), batched(s, act))
+    assert seen == {0, "compacted", "all"}, seen
+
+
+def test_a_drive_with_fewer_kicks_than_slots_is_the_full_drive_arc_for_arc():
+    """Integrated with fewer kick slots, a drive that did not use them all (``saturated`` False)
+    has the full drive's end pose and noise state (bitwise) and arcs (to float32 rounding: XLA
+    vectorises 4 and 17 arcs apart); the full drive's extra arcs have length 0. One that used
+    them all had at least that many kicks."""
+    from favbot_rl.physics import dynamics, model
+    from favbot_rl.physics.params import load_robot
+
+    p = load_robot("favbot").params()
+    d = model.derive(p)
+    key = jax.random.PRNGKey(2)
+    slots, big = 3, 16
+
+    def both(k, f):
+        draws = dynamics.draw(k, 2, big)
+        few = draws._replace(gaps=draws.gaps[:, :slots], kicks=draws.kicks[:, :slots])
+        ns = dynamics.init_noise(k, p)
+        args = (jnp.zeros(3), ns, f, jnp.array([2.5, 2.5]), jnp.array([True, False]), p, d)
+        return dynamics.integrate(*args, draws), dynamics.integrate(*args, few)
+
+    run = jax.jit(jax.vmap(both))
+    keys = jax.random.split(key, 400)
+    freqs = jnp.tile(jnp.array([9.0, 10.0, 5.0, 58.0]), 100)
+    (pose_b, ns_b, _, path_b), (pose_s, ns_s, _, path_s) = run(keys, freqs)
+    sat = np.asarray(jax.vmap(lambda q: dynamics.saturated(q, slots))(path_s))
+    n_kicks = np.asarray(jnp.sum(path_b.length.reshape(400, 2, big + 1)[:, :, 1:] > 0, axis=-1).max(-1))
+    assert 0 < sat.sum() < 400
+    np.testing.assert_array_equal(n_kicks[sat] >= slots, True)
+    np.testing.assert_array_equal(n_kicks[~sat] < slots, True)
+    ok = ~sat
+    np.testing.assert_array_equal(np.asarray(pose_b)[ok], np.asarray(pose_s)[ok])
+    for a, b in zip(jax.tree_util.tree_leaves(ns_b), jax.tree_util.tree_leaves(ns_s)):
+        np.testing.assert_array_equal(np.asarray(a)[ok], np.asarray(b)[ok])
+    for a, b in zip(path_b, path_s):
+        a = np.asarray(a).reshape((400, 2, big + 1) + a.shape[2:])[ok]
+        b = np.asarray(b).reshape((400, 2, slots + 1) + b.shape[2:])[ok]
+        np.testing.assert_allclose(a[:, :, :slots + 1], b, rtol=1e-5, atol=1e-5)
+    np.testing.assert_array_equal(np.asarray(path_b.length).reshape(400, 2, big + 1)[ok][:, :, slots + 1:], 0.0)
