@@ -49,8 +49,9 @@ def hit_caps(num_envs: int) -> tuple[int, ...]:
     return tuple(sorted({c for c in (num_envs // 32, num_envs // 8, num_envs // 4) if c >= 8} - {num_envs}))
 
 
-#: kick slots of ``transition_batch``'s first pass; the drives that use all of them (about 1 %
-#: of random actions, 9 kHz for 5 s in 24 %) run again with ``kick_slots``
+#: kick slots of ``transition_batch``'s first pass; the drives that use all of them run again with
+#: ``kick_slots`` (0.24 % of random duration-mode drives, none of 8,192 frequency-mode ones of
+#: 1 s; 24 % of 9 kHz drives of 5 s, the kickiest, a Poisson number of kicks with mean 2.5)
 FIRST_KICK_SLOTS = 4
 
 
@@ -315,7 +316,12 @@ class FavbotEnv(Env):
         ``live`` (n,) bool, only on live envs: the others' cycles report no hit), compacted
         into ``caps`` (default ``hit_caps``; ``batch.where_compacted``). The same
         transitions as ``vmap(transition)`` (float32 rounding aside; tested). The test's
-        arccos and atan2s were about a third of a step's time (``benchmarks/throughput.py``)."""
+        arccos and atan2s were about a third of a step's time (``benchmarks/throughput.py``).
+
+        The drives are integrated with ``FIRST_KICK_SLOTS`` kick slots, and those that used all
+        of them (``dynamics.saturated``) again with ``kick_slots``, compacted (``default_caps``),
+        with their success test: every drive is the full one (tested), and the batch pays for
+        16 kick slots only where a drive had 4 kicks or more."""
         slots = min(FIRST_KICK_SLOTS, self.static.kick_slots)
         two_tier = slots < self.static.kick_slots
         d = jax.vmap(functools.partial(self.drive, slots=slots))(sims, actions)
