@@ -321,7 +321,7 @@ class FavbotEnv(Env):
         The drives are integrated with ``FIRST_KICK_SLOTS`` kick slots, and those that used all
         of them (``dynamics.saturated``) again with ``kick_slots``, compacted (``default_caps``),
         with their success test: every drive is the full one (tested), and the batch pays for
-        16 kick slots only where a drive had 4 kicks or more."""
+        all ``kick_slots`` only where a drive had ``FIRST_KICK_SLOTS`` kicks or more."""
         slots = min(FIRST_KICK_SLOTS, self.static.kick_slots)
         two_tier = slots < self.static.kick_slots
         d = jax.vmap(functools.partial(self.drive, slots=slots))(sims, actions)

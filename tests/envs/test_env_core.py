@@ -14,6 +14,7 @@ from favbot_rl.envs.config import EnvConfig, ScenarioConfig
 from favbot_rl.envs.core import FavbotEnv
 from favbot_rl.envs.scenario import fixed_scenario
 from favbot_rl.envs.wrappers import AutoReset
+from favbot_rl.physics import fastrng
 from favbot_rl.physics.energy import piezo_power_w
 from favbot_rl.physics.params import ElectricalConfig, load_robot
 
@@ -229,8 +230,6 @@ def test_a_step_draws_the_same_numbers_whichever_kick_slots_it_asks_for():
     """``draws(sim, slots)`` gives the first ``slots`` kicks of each piece of ``draws(sim)`` and
     all its other numbers, bit for bit (the counter hash is indexed, not sequential), with
     several pieces per drive too; and ``fastrng`` at an index array gives its numbers there."""
-    from favbot_rl.physics import fastrng
-
     for substep in (5.0, 0.7):
         e = FavbotEnv(EnvConfig(action_mode="duration", substep_s=substep))
         sims = jax.vmap(e.reset_sim)(jax.random.split(jax.random.PRNGKey(1), 8))

@@ -10,9 +10,12 @@ import pytest
 
 from favbot_rl import camera
 from favbot_rl import config as cfgio
+from favbot_rl.envs import core
 from favbot_rl.envs.config import EnvConfig
 from favbot_rl.envs.core import FavbotEnv
 from favbot_rl.envs.wrappers import AutoReset, default_reset_caps
+from favbot_rl.physics import dynamics, model
+from favbot_rl.physics.params import load_robot
 
 N = 16
 
@@ -123,9 +126,6 @@ def test_transition_batch_drives_again_what_used_every_first_pass_kick_slot():
     few compacted, more than its caps hold) the transitions are ``vmap(transition)``'s, and the
     drives with more kicks than the first pass holds are among them (9 kHz for 5 s, the kickiest
     drive, about 2.5 kicks on average)."""
-    from favbot_rl.envs import core
-    from favbot_rl.physics import dynamics
-
     env = FavbotEnv(EnvConfig(action_mode="duration"))
     n, slots = 32, core.FIRST_KICK_SLOTS
     assert slots < env.static.kick_slots
@@ -153,9 +153,6 @@ def test_a_drive_with_fewer_kicks_than_slots_is_the_full_drive_arc_for_arc():
     has the full drive's end pose and noise state (bitwise) and arcs (to float32 rounding: XLA
     vectorises 4 and 17 arcs apart); the full drive's extra arcs have length 0. One that used
     them all had at least that many kicks."""
-    from favbot_rl.physics import dynamics, model
-    from favbot_rl.physics.params import load_robot
-
     p = load_robot("favbot").params()
     d = model.derive(p)
     key = jax.random.PRNGKey(2)
