@@ -15,7 +15,7 @@ which uses only the API they share (``FavbotEnv``, ``AutoReset``, ``EnvConfig``,
 Then for ``--rounds`` rounds the two workers each time one rollout per batch size, back to back
 (the first of them alternating), and the round's ratio is this tree's rate over ``--rev``'s (the
 better batch size of each). On a shared machine the load changes over seconds: the earlier
-version, a fresh process per tree and round, gave ratios of 0.63-1.11 for one tree within an
+version, a fresh process per tree and round, gave ratios of 0.73-1.11 for one tree within an
 hour; paired back-to-back timings and the median over many rounds are what resolve a change of
 10 %. It prints each round, the median ratio with its quartiles, and the best rate of each tree
 against the other's; the last line is JSON with every round. The worktree is removed at the end.
@@ -69,9 +69,11 @@ class Worker:
     def __init__(self, tree: Path, steps: int, devices: int):
         env = {**os.environ, "PYTHONPATH": str(tree), "JAX_PLATFORMS": os.environ.get("JAX_PLATFORMS", "cpu")}
         self.tree = tree
+        # stderr to a file, not a pipe: a worker's warnings must not fill a pipe nobody reads
+        self.err = tempfile.TemporaryFile(mode="w+")
         self.proc = subprocess.Popen([sys.executable, "-c", _WORKER, str(HERE / "throughput.py"), str(steps),
                                       str(devices)], cwd=tree, env=env, stdin=subprocess.PIPE,
-                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                                     stdout=subprocess.PIPE, stderr=self.err, text=True)
         first = self._read()
         if Path(first["favbot_rl"]).resolve().parent.parent != tree.resolve():
             raise RuntimeError(f"timing {tree} imported favbot_rl from {first['favbot_rl']}, not from that tree")
@@ -80,7 +82,8 @@ class Worker:
         line = self.proc.stdout.readline()
         if not line:
             self.proc.wait()
-            raise RuntimeError(f"timing {self.tree} failed (rc {self.proc.returncode}):\n{self.proc.stderr.read()[-2000:]}")
+            self.err.seek(0)
+            raise RuntimeError(f"timing {self.tree} failed (rc {self.proc.returncode}):\n{self.err.read()[-2000:]}")
         return json.loads(line)
 
     def time(self) -> dict:
@@ -94,6 +97,7 @@ class Worker:
         if self.proc.poll() is None:
             self.proc.stdin.close()
             self.proc.wait(timeout=60)
+        self.err.close()
 
 
 def main(argv=None) -> dict:
