@@ -4,9 +4,12 @@
 fresh scenarios of finished episodes (``wrappers.AutoReset``) and the swept-path success
 test of drives that came near their star (``core.FavbotEnv.transition_batch``). The envs
 that need it are compacted into a small fixed-size batch (the smallest of ``caps`` that
-holds them), the function runs on that batch and its results are scattered back; with
-more of them than the largest cap it runs on every env and selects. The branch is a
-``lax.switch`` on their number, so a step where none needs it runs nothing. Every path
+holds them, else all envs), the function runs on that batch and its results are scattered
+back into the base. Each size is a ``lax.while_loop`` that runs once or not at all, so a
+step where none needs it runs nothing, and the base is updated in place: a ``lax.switch``
+(the earlier form) copied every leaf of the base on every branch, the one that changes
+nothing included (178 copies a step for ``AutoReset``'s state; the loops brought
+``benchmarks/throughput_vs_revision.py --rev 7094801`` to a median 1.06x). Every path
 gives env i the function of its own inputs: results agree bitwise on integers and flags,
 floats to float32 rounding (XLA may vectorise a batch of 1 and of N apart).
 """
@@ -34,21 +37,23 @@ def where_compacted(pred, fn, inputs: tuple, base, caps: tuple[int, ...]):
     pytrees, leading axis = env; ``fn``'s output has ``base``'s structure), with ``fn`` run
     only on the envs where ``pred`` holds (see the module doc)."""
     n = pred.shape[0]
-    caps = sorted(c for c in set(caps) if 0 < c < n)
+    sizes = sorted(c for c in set(caps) if 0 < c < n) + [n]
     run = jax.vmap(fn)
 
-    def compact(cap):
-        def branch(base):
-            idx = jnp.nonzero(pred, size=cap, fill_value=n)[0]   # n: a dropped slot
+    def chunk(size):
+        def body(carry):
+            base, left = carry
+            idx = jnp.nonzero(left, size=size, fill_value=n)[0]   # n: a dropped slot
             take = jnp.minimum(idx, n - 1)
             out = run(*jax.tree_util.tree_map(lambda x: x[take], inputs))
-            return jax.tree_util.tree_map(lambda x, y: x.at[idx].set(y, mode="drop"), base, out)
-        return branch
+            base = jax.tree_util.tree_map(lambda x, y: x.at[idx].set(y, mode="drop"), base, out)
+            return base, left.at[idx].set(False, mode="drop")
+        return body
 
-    def everyone(base):
-        return select_envs(pred, run(*inputs), base)
-
-    branches = [lambda base: base] + [compact(c) for c in caps] + [everyone]
-    count = jnp.sum(pred.astype(jnp.int32))
-    which = sum(((count > c).astype(jnp.int32) for c in caps), (count > 0).astype(jnp.int32))
-    return jax.lax.switch(which, branches, base)
+    # one loop per size, largest first, each running while more envs are left than the next
+    # smaller size holds: so the smallest size that holds them all runs, once, or none runs
+    carry = (base, pred)
+    for j in range(len(sizes) - 1, -1, -1):
+        below = sizes[j - 1] if j else 0
+        carry = jax.lax.while_loop(lambda c, b=below: jnp.sum(c[1].astype(jnp.int32)) > b, chunk(sizes[j]), carry)
+    return carry[0]

@@ -66,7 +66,11 @@ class AutoReset(Wrapper):
     def fresh_sims(self, done, keys, sim):
         """``sim`` with every done env replaced by ``reset_sim`` of its key and its own
         params (batched)."""
-        return where_compacted(done, self.env.reset_sim, (keys, sim.params), sim, self.reset_caps)
+        def fresh(key, params):
+            return self.env.reset_sim(key, params).replace(params=None)
+        # an env's params stay across its episodes: kept out of the compaction, not copied back
+        out = where_compacted(done, fresh, (keys, sim.params), sim.replace(params=None), self.reset_caps)
+        return out.replace(params=sim.params)
 
     def step(self, state: State, action) -> State:
         env = self.env
