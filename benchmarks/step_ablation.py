@@ -10,7 +10,9 @@ identity on the state: 0.28x a step at batch 512 in one run). Here every variant
 as ``benchmarks/throughput.py``), and the part's share is ``1 - rate(whole) / rate(without it)``:
 - ``camera``: ``observe`` returns a constant frame (plus the step count, so it is not folded away);
 - ``fresh scenarios``: finished episodes keep their state instead of a new scenario;
-- ``swept-path test``: ``first_hit`` is not run (no drive reaches the star);
+- ``swept-path test``: ``first_hit`` is not run (no drive reaches the star), nor are the drives
+  that used every first-pass kick slot run again (``transition_batch``'s second pass: each drive
+  keeps its ``FIRST_KICK_SLOTS`` kicks);
 - ``bearing metric``: the star's bearing in every step's metrics (``camera.bearing``) is 0.
 The rounds alternate the variants; each keeps its best round. The last line is JSON.
 """
@@ -38,7 +40,7 @@ def main(argv=None) -> dict:
     import jax.numpy as jnp
 
     from favbot_rl.envs.config import EnvConfig
-    from favbot_rl.envs.core import FavbotEnv
+    from favbot_rl.envs.core import FIRST_KICK_SLOTS, FavbotEnv
     from favbot_rl.envs.wrappers import AutoReset
 
     n, steps = args.batch, args.steps
@@ -49,7 +51,7 @@ def main(argv=None) -> dict:
 
     class NoHit(FavbotEnv):
         def transition_batch(self, sims, actions, live=None, caps=None):
-            d = jax.vmap(self.drive)(sims, actions)
+            d = jax.vmap(lambda sim, a: self.drive(sim, a, slots=FIRST_KICK_SLOTS))(sims, actions)
             none = (jnp.zeros((n,), bool), jnp.zeros((n,), d.end.dtype), d.end)
             return jax.vmap(self.conclude)(sims, d, none)
 
