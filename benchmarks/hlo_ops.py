@@ -4,11 +4,12 @@
 
 XLA:CPU runs each non-fused instruction of a computation (a fusion, a copy, a while, ...) as one
 thunk, at a fixed cost apart from its arithmetic, so at small batches their count is part of a
-step's time. This compiles the benchmarks' rollout (``AutoReset(FavbotEnv(), n)``, random
-actions, 8 steps in ``jit`` + ``lax.scan``, one device) and counts, per computation that is not
-a fusion's body, the copies, fusions and while loops; it prints the scan's body (one step,
-without the branches and loops it calls) and the totals over every computation. It uses only the API that
-``benchmarks/throughput_vs_revision.py`` does, so an older tree can be counted with it:
+step's time. This compiles the rollout that ``benchmarks/throughput.py`` times (``make_rollout``:
+``AutoReset(FavbotEnv(), n)`` reset, then random actions, here 8 steps in ``jit`` + ``lax.scan``,
+one device) and counts, per computation that is not a fusion's body, the copies, fusions and
+while loops. It prints the scan's body (one step, without the branches and loops it calls) and
+the totals over every computation. ``benchmarks/throughput_vs_revision.py`` times the same
+rollout on two trees; an older tree is counted through a worktree:
 ``git worktree add /tmp/old REV && PYTHONPATH=/tmp/old python benchmarks/hlo_ops.py``.
 The last line is JSON.
 """
@@ -17,9 +18,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import re
+import sys
 from collections import Counter
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import throughput  # noqa: E402  (benchmarks/throughput.py: the rollout it times)
 
 
 def _opcode(line: str) -> str | None:
@@ -61,33 +66,21 @@ def main(argv=None) -> dict:
     args = ap.parse_args(argv)
     if args.batch < 1:
         ap.error(f"--batch must be >= 1, got {args.batch}")
-    os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " --xla_force_host_platform_device_count=1").strip()
+    throughput._setup(1)
 
     import jax
-    import jax.numpy as jnp
 
     import favbot_rl
     from favbot_rl.envs.config import EnvConfig
-    from favbot_rl.envs.core import FavbotEnv
-    from favbot_rl.envs.wrappers import AutoReset
 
-    n = args.batch
-    ar = AutoReset(FavbotEnv(EnvConfig(action_mode=args.mode)), n)
-    nvec = ar.env.action_nvec
-
-    def roll(state):
-        def body(s, k):
-            a = jax.random.randint(k, (n, len(nvec)), 0, jnp.asarray(nvec))
-            s = ar.step(s, a[:, 0] if len(nvec) == 1 else a)
-            return s, s.done.sum()
-        return jax.lax.scan(body, state, jax.random.split(jax.random.PRNGKey(1), 8))
-
-    state = jax.jit(ar.reset)(jax.random.PRNGKey(0))
-    ops, texts = count_ops(jax.jit(roll).lower(state).compile().as_text())
-    body = re.search(r"body=(%[\w.\-]+)", texts["ENTRY"]).group(1)   # the scan's while loop
+    roll = throughput.make_rollout(EnvConfig(action_mode=args.mode), args.batch, 8, 1)
+    ops, texts = count_ops(roll.lower(jax.random.PRNGKey(0)).compile().as_text())
+    # the scan's while loop: of the entry's loops (the reset's PRNG ones too), the one with most fusions
+    loops = re.findall(r"body=(%[\w.\-]+)", texts["ENTRY"])
+    body = max(loops, key=lambda c: ops[c]["fusion"])
     total = sum(ops.values(), Counter())
     keys = ("copy", "fusion", "while")
-    out = {"favbot_rl": favbot_rl.__file__, "batch": n, "mode": args.mode,
+    out = {"favbot_rl": favbot_rl.__file__, "batch": args.batch, "mode": args.mode,
            "scan_body": {k: ops[body][k] for k in keys}, "all": {k: total[k] for k in keys}}
     print(f"favbot_rl from {out['favbot_rl']}")
     print("scan body: " + ", ".join(f"{k} {v}" for k, v in out["scan_body"].items()))
