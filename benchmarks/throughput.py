@@ -30,12 +30,16 @@ def _setup(devices: int) -> None:
         os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " " + flag).strip()
 
 
-def make_rollout(env_cfg, n: int, steps: int, devices: int, check_finite: bool = False, warm: int = 0):
+def make_rollout(env_cfg, n: int, steps: int, devices: int, check_finite: bool = False, warm: int = 0,
+                 camera: bool = True):
     """Jitted (key) -> (done count, obs checksum, nonfinite count) over a sharded batch.
 
     ``warm > 0``: the rollout starts from the state after ``warm`` untimed steps (drawn
     once, from key 0), so episodes are out of step and auto-resets happen all along, as in
     a long training run; from a fresh reset the first time-outs come after ~65 steps.
+    ``camera=False``: every observation is a constant frame (plus the step count, so that it is
+    not folded away): the step without the camera (``FavbotEnv.observe`` replaced, which every
+    revision's ``AutoReset`` calls).
     """
     import jax
     import jax.numpy as jnp
@@ -45,8 +49,12 @@ def make_rollout(env_cfg, n: int, steps: int, devices: int, check_finite: bool =
     from favbot_rl.envs.core import FavbotEnv
     from favbot_rl.envs.wrappers import AutoReset
 
+    class ConstantFrame(FavbotEnv):
+        def observe(self, sim):
+            return jnp.zeros(self.observation_size, self.observation_dtype) + sim.steps.astype(self.observation_dtype)
+
     local = n // devices
-    env = AutoReset(FavbotEnv(env_cfg), local)
+    env = AutoReset((FavbotEnv if camera else ConstantFrame)(env_cfg), local)
     nvec = env.env.action_nvec
 
     def nonfinite(tree):

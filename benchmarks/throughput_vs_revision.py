@@ -1,7 +1,7 @@
 """Env throughput of this tree against an earlier revision's, timed by the same code on the same
 machine (issue 12: "keep the env at or above today's throughput").
 
-    JAX_PLATFORMS=cpu python benchmarks/throughput_vs_revision.py [--rev 3387abd] [--rounds 20]
+    JAX_PLATFORMS=cpu python benchmarks/throughput_vs_revision.py [--rev 3387abd] [--rounds 20] [--no-camera]
 
 The ratio to the numpy twin (``benchmarks/throughput.py``) moves with the machine: the twin is a
 Python loop, the JAX side a vectorised batch, and they do not speed up alike. The same commit gave
@@ -19,6 +19,8 @@ version, a fresh process per tree and round, gave ratios of 0.73-1.11 for one tr
 hour; paired back-to-back timings and the median over many rounds are what resolve a change of
 10 %. It prints each round, the median ratio with its quartiles, and the best rate of each tree
 against the other's; the last line is JSON with every round. The worktree is removed at the end.
+``--no-camera`` times both trees' steps with a constant frame for an observation
+(``throughput.make_rollout(camera=False)``): the rest of the step, physics and bookkeeping, alone.
 """
 
 from __future__ import annotations
@@ -46,7 +48,7 @@ import jax
 from favbot_rl.envs.config import EnvConfig
 import favbot_rl
 steps, batches = int(sys.argv[2]), (1024, 4096)
-rolls = {n: tp.make_rollout(EnvConfig(), n, steps, int(sys.argv[3])) for n in batches}
+rolls = {n: tp.make_rollout(EnvConfig(), n, steps, int(sys.argv[3]), camera=sys.argv[4] == "1") for n in batches}
 for n in batches:
     jax.block_until_ready(rolls[n](jax.random.PRNGKey(0)))          # compile
 print(json.dumps({"favbot_rl": favbot_rl.__file__}), flush=True)
@@ -66,13 +68,13 @@ class Worker:
     """A process with ``tree``'s ``favbot_rl`` that compiles ``throughput.make_rollout`` at batch
     1024 and 4096 once, then times one rollout of each per ``time()``."""
 
-    def __init__(self, tree: Path, steps: int, devices: int):
+    def __init__(self, tree: Path, steps: int, devices: int, camera: bool = True):
         env = {**os.environ, "PYTHONPATH": str(tree), "JAX_PLATFORMS": os.environ.get("JAX_PLATFORMS", "cpu")}
         self.tree = tree
         # stderr to a file, not a pipe: a worker's warnings must not fill a pipe nobody reads
         self.err = tempfile.TemporaryFile(mode="w+")
         self.proc = subprocess.Popen([sys.executable, "-c", _WORKER, str(HERE / "throughput.py"), str(steps),
-                                      str(devices)], cwd=tree, env=env, stdin=subprocess.PIPE,
+                                      str(devices), "1" if camera else "0"], cwd=tree, env=env, stdin=subprocess.PIPE,
                                      stdout=subprocess.PIPE, stderr=self.err, text=True)
         first = self._read()
         if Path(first["favbot_rl"]).resolve().parent.parent != tree.resolve():
@@ -106,6 +108,7 @@ def main(argv=None) -> dict:
     ap.add_argument("--rounds", type=int, default=20)
     ap.add_argument("--steps", type=int, default=64, help="scan length per rollout")
     ap.add_argument("--devices", type=int, default=2)
+    ap.add_argument("--no-camera", action="store_true", help="a constant frame for every observation")
     args = ap.parse_args(argv)
     if args.rounds < 1:
         ap.error(f"--rounds must be >= 1, got {args.rounds}")
@@ -123,7 +126,7 @@ def main(argv=None) -> dict:
         subprocess.run(["git", "worktree", "add", "--detach", "-q", str(tree), sha.stdout.strip()], cwd=ROOT, check=True)
         workers = []
         try:
-            workers = [Worker(tree, args.steps, args.devices), Worker(ROOT, args.steps, args.devices)]
+            workers = [Worker(t, args.steps, args.devices, camera=not args.no_camera) for t in (tree, ROOT)]
             for r in range(args.rounds):
                 # alternate which tree goes first, so a drift in load hits both alike
                 pair = workers if r % 2 == 0 else workers[::-1]
@@ -138,7 +141,8 @@ def main(argv=None) -> dict:
                 w.close()
             subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=ROOT, check=False)
     ratios = sorted(r["ratio"] for r in rounds)
-    out = {"rev": args.rev, "head": head, "devices": args.devices, "steps": args.steps, "rounds": rounds,
+    out = {"rev": args.rev, "head": head, "devices": args.devices, "steps": args.steps,
+           "camera": not args.no_camera, "rounds": rounds,
            "median_ratio": round(statistics.median(ratios), 3),
            "quartiles": [round(q, 3) for q in (statistics.quantiles(ratios, n=4) if len(ratios) > 1 else ratios * 3)],
            "best_ratio": round(max(r["head"]["best"] for r in rounds) / max(r["rev"]["best"] for r in rounds), 3)}

@@ -38,3 +38,22 @@ def test_the_step_ablation_refuses_bad_sizes(load_script, capsys):
         with pytest.raises(SystemExit):
             bench.main([flag, "0"])
         assert f"{flag} must be >= 1, got 0" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_the_rollout_without_the_camera_observes_a_constant_frame(load_script):
+    """``make_rollout(camera=False)`` (``throughput_vs_revision.py --no-camera``) times the step
+    with every observation a constant frame of the step count: its final frames sum to
+    rows x cols x (every env's step count), where the camera's do not."""
+    import jax
+
+    from favbot_rl.envs.config import EnvConfig
+
+    bench = load_script("benchmarks/throughput.py")
+    n, steps = 4, 3
+    key = jax.random.PRNGKey(5)
+    done, blank, _ = bench.make_rollout(EnvConfig(), n, steps, 1, camera=False)(key)
+    _, frames, _ = bench.make_rollout(EnvConfig(), n, steps, 1)(key)
+    assert int(done[0]) == 0                           # no episode ends in 3 steps from a reset
+    assert int(blank[0]) == 30 * 40 * n * steps
+    assert int(frames[0]) != int(blank[0])
