@@ -22,7 +22,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
 import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import throughput  # noqa: E402  (benchmarks/throughput.py: its constant-frame env)
 
 
 def main(argv=None) -> dict:
@@ -45,10 +50,6 @@ def main(argv=None) -> dict:
 
     n, steps = args.batch, args.steps
 
-    class NoCamera(FavbotEnv):
-        def observe(self, sim):
-            return jnp.zeros((self.cam_static.rows, self.cam_static.cols), jnp.uint8) + sim.steps.astype(jnp.uint8)
-
     class NoHit(FavbotEnv):
         def transition_batch(self, sims, actions, live=None, caps=None):
             d = jax.vmap(lambda sim, a: self.drive(sim, a, slots=FIRST_KICK_SLOTS))(sims, actions)
@@ -64,7 +65,7 @@ def main(argv=None) -> dict:
             return sim
 
     cfg = EnvConfig()
-    variants = {"whole step": AutoReset(FavbotEnv(cfg), n), "camera": AutoReset(NoCamera(cfg), n),
+    variants = {"whole step": AutoReset(FavbotEnv(cfg), n), "camera": AutoReset(throughput.constant_frame_env(cfg), n),
                 "fresh scenarios": NoFresh(FavbotEnv(cfg), n), "swept-path test": AutoReset(NoHit(cfg), n),
                 "bearing metric": AutoReset(NoBearing(cfg), n)}
 

@@ -30,6 +30,21 @@ def _setup(devices: int) -> None:
         os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " " + flag).strip()
 
 
+def constant_frame_env(env_cfg):
+    """A ``FavbotEnv`` whose every observation is a constant frame plus the step count (so that
+    it is not folded away): the step without the camera. Every revision's ``AutoReset`` calls
+    ``observe``, so this works on older trees too (``throughput_vs_revision.py --no-camera``)."""
+    import jax.numpy as jnp
+
+    from favbot_rl.envs.core import FavbotEnv
+
+    class ConstantFrame(FavbotEnv):
+        def observe(self, sim):
+            return jnp.zeros(self.observation_size, self.observation_dtype) + sim.steps.astype(self.observation_dtype)
+
+    return ConstantFrame(env_cfg)
+
+
 def make_rollout(env_cfg, n: int, steps: int, devices: int, check_finite: bool = False, warm: int = 0,
                  camera: bool = True):
     """Jitted (key) -> (done count, obs checksum, nonfinite count) over a sharded batch.
@@ -37,9 +52,7 @@ def make_rollout(env_cfg, n: int, steps: int, devices: int, check_finite: bool =
     ``warm > 0``: the rollout starts from the state after ``warm`` untimed steps (drawn
     once, from key 0), so episodes are out of step and auto-resets happen all along, as in
     a long training run; from a fresh reset the first time-outs come after ~65 steps.
-    ``camera=False``: every observation is a constant frame (plus the step count, so that it is
-    not folded away): the step without the camera (``FavbotEnv.observe`` replaced, which every
-    revision's ``AutoReset`` calls).
+    ``camera=False``: the step without the camera (``constant_frame_env``).
     """
     import jax
     import jax.numpy as jnp
@@ -49,12 +62,8 @@ def make_rollout(env_cfg, n: int, steps: int, devices: int, check_finite: bool =
     from favbot_rl.envs.core import FavbotEnv
     from favbot_rl.envs.wrappers import AutoReset
 
-    class ConstantFrame(FavbotEnv):
-        def observe(self, sim):
-            return jnp.zeros(self.observation_size, self.observation_dtype) + sim.steps.astype(self.observation_dtype)
-
     local = n // devices
-    env = AutoReset((FavbotEnv if camera else ConstantFrame)(env_cfg), local)
+    env = AutoReset(FavbotEnv(env_cfg) if camera else constant_frame_env(env_cfg), local)
     nvec = env.env.action_nvec
 
     def nonfinite(tree):
