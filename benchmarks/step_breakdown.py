@@ -35,7 +35,7 @@ def main(argv=None) -> int:
 
     from favbot_rl.envs.config import EnvConfig
     from favbot_rl.envs.core import FavbotEnv
-    from favbot_rl.physics import dynamics, model
+    from favbot_rl.physics import dynamics, model, passage
 
     n = args.batch
     env = FavbotEnv(EnvConfig(action_mode="duration"))
@@ -51,7 +51,7 @@ def main(argv=None) -> int:
         return dynamics.integrate(sim.pose, sim.noise, freq, h, start, sim.robot, sim.derived, draws)
 
     def hit(sim, a):
-        return dynamics.first_hit(integ(sim, a)[3], env.target(sim), sim.params.success_radius_cm)
+        return passage.first_hit(integ(sim, a)[3], env.target(sim), sim.params.success_radius_cm)
 
     def twist(sim, a):
         freq, _, _ = env.decode_action(a, sim.params)

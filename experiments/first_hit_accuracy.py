@@ -1,4 +1,4 @@
-"""How exact the swept-path success test is: ``dynamics.first_hit`` against dense sampling of
+"""How exact the swept-path success test is: ``passage.first_hit`` against dense sampling of
 the same arcs, by how much the arcs turn; and what its approximation changes in closed loop.
 
     JAX_PLATFORMS=cpu python experiments/first_hit_accuracy.py [--arcs 2000] [--seed 1]
@@ -37,7 +37,7 @@ from favbot_rl.analysis.evaluate import episode_stats, evaluate
 from favbot_rl.analysis.stats import mean_ci
 from favbot_rl.control.learned import policy_controller
 from favbot_rl.envs.config import EnvConfig
-from favbot_rl.physics import dynamics
+from favbot_rl.physics import dynamics, passage
 
 BANDS = {"straight (0 rad)": (0.0, 0.0), "near-straight (<0.05 rad)": (1e-3, 0.05),
          "turning (0.05-1 rad: the circle)": (0.05, 1.0)}
@@ -61,7 +61,7 @@ def band_errors(rng: np.random.Generator, n: int, turn: tuple[float, float], exa
     def hit_one(tw, start, g, star):
         path = dynamics.Path(start=start[None], length=g[None], t0=jnp.zeros(1), rate=jnp.ones(1),
                              twist=tw[None], drift=jnp.zeros((1, 2)))
-        return dynamics.first_hit(path, star, RADIUS, exact=exact)
+        return passage.first_hit(path, star, RADIUS, exact=exact)
 
     hit, t, pose = map(np.asarray, jax.jit(jax.vmap(hit_one))(_f32(tw), _f32(start), _f32(g), _f32(star)))
     uu = np.linspace(0.0, 1.0, 20_000)[None] * g[:, None]

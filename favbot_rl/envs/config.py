@@ -72,7 +72,7 @@ class EnvConfig:
     vision_s: float = 3.59                # vision pipeline time (paper: 3.59 +- 0.12 s)
     vision_std_s: float = 0.12
     success_radius_cm: float = 4.0        # robot centre within this of the star: reached
-    exact_hit: bool = False               # the swept-path test solves nearly straight arcs as arcs, not tangent lines (dynamics.first_hit)
+    exact_hit: bool = False               # the swept-path test solves nearly straight arcs as arcs, not tangent lines (passage.first_hit)
     max_time_s: float = 300.0             # mission time limit (truncation)
     # reward
     reward_progress: float = 1.0          # per cm of distance gained

@@ -23,7 +23,7 @@ from favbot_rl.envs.brax_base import Env, State
 from favbot_rl.envs.config import OBS_VECTOR_SIZE, EnvConfig
 from favbot_rl.envs.params import EnvParams, EnvStatic
 from favbot_rl.envs.scenario import Generator, make_generator
-from favbot_rl.physics import dynamics, energy, fastrng, model
+from favbot_rl.physics import dynamics, energy, fastrng, model, passage
 from favbot_rl.physics.params import RobotParams, load_robot
 from favbot_rl.vision import cnn_jax
 
@@ -273,7 +273,7 @@ class FavbotEnv(Env):
         return Drive(freq, dur, invalid, z_idle, z_vis, key, k_next, self.target(sim), end, ns, path)
 
     def conclude(self, sim: Sim, d: Drive, hit) -> Transition:
-        """The control cycle of ``drive`` ``d``, given its ``dynamics.first_hit`` of the star."""
+        """The control cycle of ``drive`` ``d``, given its ``passage.first_hit`` of the star."""
         prm = sim.params
         freq, dur = d.freq, d.dur
         touched, t_hit, at_hit = hit
@@ -302,24 +302,24 @@ class FavbotEnv(Env):
         """Physics of one control cycle: drive, then the vision pipeline runs.
 
         The robot reaches the star when its centre passes within ``success_radius_cm``
-        of it at any moment of the drive (``dynamics.first_hit`` on the drive's arcs):
+        of it at any moment of the drive (``passage.first_hit`` on the drive's arcs):
         an upright card stops it there, a floor star is driven over; the mission ends at
         that moment. A moving star counts once it is at its last placement.
         """
         d = self.drive(sim, action)
-        return self.conclude(sim, d, dynamics.first_hit(d.path, d.star, sim.params.success_radius_cm,
+        return self.conclude(sim, d, passage.first_hit(d.path, d.star, sim.params.success_radius_cm,
                                                           exact=self.static.exact_hit))
 
     def transition_batch(self, sims: Sim, actions, live=None, caps: tuple[int, ...] | None = None) -> Transition:
         """``vmap(transition)`` over a batch of envs (leading axis), with the swept-path test
-        run only on the drives that came near their star (``dynamics.may_hit``; and, with
+        run only on the drives that came near their star (``passage.may_hit``; and, with
         ``live`` (n,) bool, only on live envs: the others' cycles report no hit), compacted
         into ``caps`` (default ``hit_caps``; ``batch.where_compacted``). The same
         transitions as ``vmap(transition)`` (float32 rounding aside; tested). The test's
         arccos and atan2s were about a third of a step's time (``benchmarks/throughput.py``).
 
         The drives are integrated with ``FIRST_KICK_SLOTS`` kick slots, and those that used all
-        of them (``dynamics.saturated``) again with ``kick_slots``, compacted (``default_caps``),
+        of them (``passage.saturated``) again with ``kick_slots``, compacted (``default_caps``),
         with their success test: every drive is the full one (tested), and the batch pays for
         all ``kick_slots`` only where a drive had ``FIRST_KICK_SLOTS`` kicks or more."""
         slots = min(FIRST_KICK_SLOTS, self.static.kick_slots)
@@ -328,10 +328,10 @@ class FavbotEnv(Env):
         radius = sims.params.success_radius_cm
         n = radius.shape[0]
         live = jnp.ones((n,), bool) if live is None else live
-        near = jax.vmap(dynamics.may_hit)(d.path, d.star, radius) & live
-        redo = jax.vmap(functools.partial(dynamics.saturated, slots=slots))(d.path) if two_tier else None
+        near = jax.vmap(passage.may_hit)(d.path, d.star, radius) & live
+        redo = jax.vmap(functools.partial(passage.saturated, slots=slots))(d.path) if two_tier else None
         caps = hit_caps(n) if caps is None else caps
-        test = functools.partial(dynamics.first_hit, exact=self.static.exact_hit)
+        test = functools.partial(passage.first_hit, exact=self.static.exact_hit)
         none = (jnp.zeros((n,), bool), jnp.zeros((n,), d.end.dtype), d.end)
         hit = where_compacted(near & ~redo if two_tier else near, test, (d.path, d.star, radius), none, caps)
         d = d._replace(path=None)
@@ -341,7 +341,7 @@ class FavbotEnv(Env):
                 e = self.drive(sim, action)
                 r = sim.params.success_radius_cm
                 got = test(e.path, e.star, r)
-                near_i = dynamics.may_hit(e.path, e.star, r) & live_i
+                near_i = passage.may_hit(e.path, e.star, r) & live_i
                 hit_i = jax.tree_util.tree_map(lambda x, y: jnp.where(near_i, x, y), got,
                                                (jnp.bool_(False), jnp.zeros((), e.end.dtype), e.end))
                 return e._replace(path=None), hit_i

@@ -94,7 +94,7 @@ class EnvStatic:
     camera: CameraStatic
     num_modes: int
     num_robots: int      # nominal robots an episode draws from
-    exact_hit: bool = False   # dynamics.first_hit's exact (not tangent-line) nearly straight arcs
+    exact_hit: bool = False   # passage.first_hit's exact (not tangent-line) nearly straight arcs
 
     @property
     def card(self) -> bool:

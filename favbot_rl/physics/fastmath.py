@@ -1,4 +1,4 @@
-"""``atan2``, ``arccos``, ``mod`` and ``sincos`` for the per-arc hot paths (``dynamics.first_hit``,
+"""``atan2``, ``arccos``, ``mod`` and ``sincos`` for the per-arc hot paths (``passage.first_hit``,
 the arcs of ``dynamics.integrate``, the camera's geometry).
 
 XLA:CPU evaluates ``jnp.arctan2``, ``jnp.arccos`` and ``jnp.mod`` one value at a time:

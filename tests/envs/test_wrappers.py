@@ -14,7 +14,7 @@ from favbot_rl.envs import core
 from favbot_rl.envs.config import EnvConfig
 from favbot_rl.envs.core import FavbotEnv
 from favbot_rl.envs.wrappers import AutoReset, default_reset_caps
-from favbot_rl.physics import dynamics, model
+from favbot_rl.physics import dynamics, model, passage
 from favbot_rl.physics.params import load_robot
 
 N = 16
@@ -133,7 +133,7 @@ def test_transition_batch_drives_again_what_used_every_first_pass_kick_slot():
     full = jax.jit(jax.vmap(env.transition))
     batched = jax.jit(env.transition_batch)
     kicks = jax.jit(jax.vmap(lambda s, a: jnp.sum(env.drive(s, a).path.length > 0) - 1))
-    used_all = jax.jit(jax.vmap(lambda s, a: dynamics.saturated(env.drive(s, a, slots=slots).path, slots)))
+    used_all = jax.jit(jax.vmap(lambda s, a: passage.saturated(env.drive(s, a, slots=slots).path, slots)))
     seen = set()
     for kicky in (0, 3, n):
         # 9 kHz (index 8) for 5 s on the first `kicky` envs, 1 kHz for 0.1 s on the others
@@ -169,7 +169,7 @@ def test_a_drive_with_fewer_kicks_than_slots_is_the_full_drive_arc_for_arc():
     keys = jax.random.split(key, 400)
     freqs = jnp.tile(jnp.array([9.0, 10.0, 5.0, 58.0]), 100)
     (pose_b, ns_b, _, path_b), (pose_s, ns_s, _, path_s) = run(keys, freqs)
-    sat = np.asarray(jax.vmap(lambda q: dynamics.saturated(q, slots))(path_s))
+    sat = np.asarray(jax.vmap(lambda q: passage.saturated(q, slots))(path_s))
     n_kicks = np.asarray(jnp.sum(path_b.length.reshape(400, 2, big + 1)[:, :, 1:] > 0, axis=-1).max(-1))
     assert 0 < sat.sum() < 400
     np.testing.assert_array_equal(n_kicks[sat] >= slots, True)

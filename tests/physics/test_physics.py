@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from favbot_rl.config import ConfigError, from_dict, to_dict
-from favbot_rl.physics import dynamics, model, model_np
+from favbot_rl.physics import dynamics, model, model_np, passage
 from favbot_rl.physics.params import RobotConfig, load_robot
 
 
@@ -170,7 +170,7 @@ def test_first_hit_on_arcs_matches_dense_sampling():
     def hit_one(tw, start, g, star):
         path = dynamics.Path(start=start[None], length=g[None], t0=jnp.zeros(1), rate=jnp.ones(1),
                              twist=tw[None], drift=jnp.zeros((1, 2)))
-        return dynamics.first_hit(path, star, 4.0)
+        return passage.first_hit(path, star, 4.0)
 
     hit, t, pose = jax.jit(jax.vmap(hit_one))(tw, start, g, star)
     us = np.linspace(0.0, 1.0, 20_000)[None] * np.asarray(g)[:, None]             # (200, 20000)
@@ -211,7 +211,7 @@ def test_first_hit_exact_on_nearly_straight_arcs_matches_dense_sampling():
         def hit_one(tw, start, g, star):
             path = dynamics.Path(start=start[None], length=g[None], t0=jnp.zeros(1), rate=jnp.ones(1),
                                  twist=tw[None], drift=jnp.zeros((1, 2)))
-            return dynamics.first_hit(path, star, 4.0, exact=exact)
+            return passage.first_hit(path, star, 4.0, exact=exact)
 
         hit, t, pose = map(np.asarray, jax.jit(jax.vmap(hit_one))(f32(tw), f32(start), f32(g), f32(star)))
         entered = hit & inside.any(axis=1) & ~inside[:, 0]
@@ -260,8 +260,8 @@ def test_may_hit_screens_conservatively(params):
     star = star + rng.uniform(-9.0, 9.0, (n, 2)) + (where == 2)[:, None] * 150.0
     radius = jnp.asarray(rng.uniform(1.0, 6.0, n), jnp.float32)
     star = jnp.asarray(star, jnp.float32)
-    hit = np.asarray(jax.jit(jax.vmap(dynamics.first_hit))(paths, star, radius)[0])
-    near = np.asarray(jax.jit(jax.vmap(dynamics.may_hit))(paths, star, radius))
+    hit = np.asarray(jax.jit(jax.vmap(passage.first_hit))(paths, star, radius)[0])
+    near = np.asarray(jax.jit(jax.vmap(passage.may_hit))(paths, star, radius))
     assert not np.any(hit & ~near), np.flatnonzero(hit & ~near)
     assert hit.sum() > 200 and (~near).sum() > 1000, (hit.sum(), (~near).sum())   # enough of both to test
     assert not near[where == 2].any()                         # 200 cm away: screened out
