@@ -74,7 +74,7 @@ def main(argv=None) -> dict:
 
         def roll(key):
             def body(s, k):
-                a = jax.random.randint(k, (n, len(nvec)), 0, jnp.asarray(nvec))
+                a = throughput.random_actions(k, n, nvec)
                 s = ar.step(s, a[:, 0] if len(nvec) == 1 else a)
                 return s, s.done.sum()
             s, done = jax.lax.scan(body, ar.reset(key), jax.random.split(key, steps))

@@ -3,7 +3,7 @@
     JAX_PLATFORMS=cpu python benchmarks/throughput.py [--steps 64] [--devices 2] [--warm 320]
     JAX_PLATFORMS=cpu python benchmarks/throughput.py --soak 100000000
 
-(a) env steps/s of ``AutoReset(FavbotEnv(), n)`` for n = 1024 and 4096, random actions,
+(a) env steps/s of ``AutoReset(FavbotEnv(), n)`` for n = 1024 and 4096, random actions (``random_actions``),
     the whole rollout inside ``jit`` + ``lax.scan``, uint8 frames, compile time apart; the
     batch is split over ``--devices`` host devices with ``shard_map`` (one per core); with
     ``--warm N`` also batch 4096 from a state N steps in (auto-resets in every step);
@@ -45,6 +45,28 @@ def constant_frame_env(env_cfg):
     return ConstantFrame(env_cfg)
 
 
+def random_actions(k, n: int, nvec):
+    """Uniform random actions (n, len(nvec)) int32 from one step's raw key ``k`` (uint32 (2,)),
+    by a murmur3-finaliser hash of (key, index), not ``jax.random``: the harness's draws then
+    cost the same whatever the tree timed does with threefry (``favbot_rl/xla_cpu.py`` changes
+    its lowering on CPU), so a comparison of two trees times their env steps alone."""
+    import jax.numpy as jnp
+    import numpy as np
+
+    c1, c2, golden = np.uint32(0x85EBCA6B), np.uint32(0xC2B2AE35), np.uint32(0x9E3779B9)
+
+    def fmix(h):
+        h = (h ^ (h >> 16)) * c1
+        h = (h ^ (h >> 13)) * c2
+        return h ^ (h >> 16)
+
+    word = fmix(k[0] ^ (k[1] * golden))
+    idx = jnp.arange(n * len(nvec), dtype=jnp.uint32).reshape(n, len(nvec))
+    u = (fmix(fmix(idx * c1 + word) ^ k[1]) >> 8).astype(jnp.float32) * np.float32(2.0 ** -24)
+    top = jnp.asarray(nvec, jnp.int32)
+    return jnp.minimum((u * top.astype(jnp.float32)).astype(jnp.int32), top - 1)
+
+
 def make_rollout(env_cfg, n: int, steps: int, devices: int, check_finite: bool = False, warm: int = 0,
                  camera: bool = True):
     """Jitted (key) -> (done count, obs checksum, nonfinite count) over a sharded batch.
@@ -73,7 +95,7 @@ def make_rollout(env_cfg, n: int, steps: int, devices: int, check_finite: bool =
     def scan(state, key, length):
         def body(carry, k):
             state, bad = carry
-            a = jax.random.randint(k, (local, len(nvec)), 0, jnp.asarray(nvec))
+            a = random_actions(k, local, nvec)
             a = a[:, 0] if len(nvec) == 1 else a
             state = env.step(state, a)
             if check_finite:

@@ -9,8 +9,9 @@ ratios of 405-670 on this project's machines. This script compares the JAX side 
 out ``--rev`` (default ``3387abd``, the house move: the last commit before the step-size-free
 drives) into a temporary git worktree and starts one worker process per tree, whose
 ``favbot_rl`` is that tree's (checked). Each compiles this tree's ``throughput.make_rollout``
-(``AutoReset(FavbotEnv(), n)``, random actions, the rollout in ``jit`` + ``lax.scan`` sharded
-over 2 host devices) at batch 1024 and 4096 once. Both trees are timed by this tree's timing code,
+(``AutoReset(FavbotEnv(), n)``, random actions drawn by a hash, ``throughput.random_actions``,
+not ``jax.random``, so that the harness costs both trees the same; the rollout in ``jit`` +
+``lax.scan`` sharded over 2 host devices) at batch 1024 and 4096 once. Both trees are timed by this tree's timing code,
 which uses only the API they share (``FavbotEnv``, ``AutoReset``, ``EnvConfig``, ``action_nvec``).
 Then for ``--rounds`` rounds the two workers each time one rollout per batch size, back to back
 (the first of them alternating), and the round's ratio is this tree's rate over ``--rev``'s (the

@@ -57,3 +57,21 @@ def test_the_rollout_without_the_camera_observes_a_constant_frame(load_script):
     assert int(done[0]) == 0                           # no episode ends in 3 steps from a reset
     assert int(blank[0]) == 30 * 40 * n * steps
     assert int(frames[0]) != int(blank[0])
+
+
+def test_the_harness_actions_are_uniform_in_range_and_seeded(load_script):
+    """``throughput.random_actions`` (the rollouts' actions, drawn without ``jax.random``): every
+    action in range, each value about equally often, a new key new actions, a key the same."""
+    import jax
+    import numpy as np
+
+    bench = load_script("benchmarks/throughput.py")
+    draw = jax.jit(lambda k: bench.random_actions(k, 20_000, (100, 50)))
+    a, b = np.asarray(draw(jax.random.PRNGKey(3))), np.asarray(draw(jax.random.PRNGKey(4)))
+    np.testing.assert_array_equal(a, np.asarray(draw(jax.random.PRNGKey(3))))
+    assert a.shape == (20_000, 2) and a.min() == 0 and a[:, 0].max() == 99 and a[:, 1].max() == 49
+    for col, k in ((0, 100), (1, 50)):
+        counts = np.bincount(a[:, col], minlength=k)
+        expect = 20_000 / k
+        assert np.all(np.abs(counts - expect) < 5 * np.sqrt(expect)), counts
+    assert (a[:, 0] == b[:, 0]).mean() < 0.02           # independent of the other key's: 1 in 100
