@@ -1,4 +1,4 @@
-"""The env step with JAX's CPU lowering of threefry (a 5-trip loop) against ``favbot_rl.xla_cpu``'s
+"""The env step with JAX's CPU lowering of threefry (a 5-trip loop) against ``favbot_rl.physics.xla_cpu``'s
 (the same rounds unrolled), paired in one process.
 
     JAX_PLATFORMS=cpu python benchmarks/threefry_lowering.py [--batch 1024] [--rounds 12] [--no-camera]
@@ -39,7 +39,7 @@ def main(argv=None) -> dict:
     import jax
 
     import favbot_rl.envs.core  # noqa: F401  (unrolls threefry on import: before the loop is put back)
-    from favbot_rl import xla_cpu
+    from favbot_rl.physics import xla_cpu
     from favbot_rl.envs.config import EnvConfig
 
     rolls, outs = {}, {}

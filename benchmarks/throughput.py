@@ -48,7 +48,7 @@ def constant_frame_env(env_cfg):
 def random_actions(k, n: int, nvec):
     """Uniform random actions (n, len(nvec)) int32 from one step's raw key ``k`` (uint32 (2,)),
     by a murmur3-finaliser hash of (key, index), not ``jax.random``: the harness's draws then
-    cost the same whatever the tree timed does with threefry (``favbot_rl/xla_cpu.py`` changes
+    cost the same whatever the tree timed does with threefry (``favbot_rl/physics/xla_cpu.py`` changes
     its lowering on CPU), so a comparison of two trees times their env steps alone."""
     import jax.numpy as jnp
     import numpy as np

@@ -15,7 +15,7 @@ import jax.numpy as jnp
 import numpy as np
 from flax import struct
 
-from favbot_rl import camera, xla_cpu
+from favbot_rl import camera
 from favbot_rl.actuation import ACTION_NVEC, decode_action
 from favbot_rl.config import ConfigError
 from favbot_rl.envs.batch import default_caps, where_compacted
@@ -23,12 +23,12 @@ from favbot_rl.envs.brax_base import Env, State
 from favbot_rl.envs.config import OBS_VECTOR_SIZE, EnvConfig
 from favbot_rl.envs.params import EnvParams, EnvStatic
 from favbot_rl.envs.scenario import Generator, make_generator
-from favbot_rl.physics import dynamics, energy, fastrng, model, passage
+from favbot_rl.physics import dynamics, energy, fastrng, model, passage, xla_cpu
 from favbot_rl.physics.params import RobotParams, load_robot
 from favbot_rl.vision import cnn_jax
 
 # threefry (every key split of a step and of a fresh scenario) as straight-line code on CPU,
-# not a 5-trip loop of tiny thunks: the same numbers, faster (favbot_rl/xla_cpu.py)
+# not a 5-trip loop of tiny thunks: the same numbers, faster (favbot_rl/physics/xla_cpu.py)
 xla_cpu.unroll_threefry()
 
 

@@ -1,10 +1,10 @@
-"""favbot_rl.xla_cpu: threefry lowered without its loop on CPU gives the same numbers."""
+"""favbot_rl.physics.xla_cpu: threefry lowered without its loop on CPU gives the same numbers."""
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 
-from favbot_rl import xla_cpu
+from favbot_rl.physics import xla_cpu
 
 
 def _draws(key):

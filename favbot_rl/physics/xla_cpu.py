@@ -8,7 +8,7 @@ size of its array: on the env step's few-word key splits (one a step, more in ev
 scenario) that is overhead, not arithmetic. ``unroll_threefry`` registers, for the CPU, the
 lowering JAX itself uses on every other platform: the same 20 rounds unrolled, fused into one
 kernel. It is integer arithmetic either way, so every random number is the same bit for bit
-(tests/test_xla_cpu.py checks the two lowerings against each other, and Random123's
+(tests/physics/test_xla_cpu.py checks the two lowerings against each other, and Random123's
 known answer); what changes is how fast they come (``benchmarks/throughput_vs_revision.py``).
 
 It touches JAX's internals (``jax._src``): on a JAX without them it does nothing and says so
