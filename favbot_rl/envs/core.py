@@ -312,7 +312,7 @@ class FavbotEnv(Env):
         """
         d = self.drive(sim, action)
         return self.conclude(sim, d, passage.first_hit(d.path, d.star, sim.params.success_radius_cm,
-                                                          exact=self.static.exact_hit))
+                                                         exact=self.static.exact_hit))
 
     def transition_batch(self, sims: Sim, actions, live=None, caps: tuple[int, ...] | None = None) -> Transition:
         """``vmap(transition)`` over a batch of envs (leading axis), with the swept-path test

@@ -21,44 +21,37 @@ from __future__ import annotations
 
 import functools
 
+try:                                                  # JAX internals: absent, this module does nothing
+    from jax._src.interpreters import mlir
+    try:
+        from jax._src.random import threefry2x32 as _tf    # this JAX's layout
+    except ImportError:
+        from jax._src import prng as _tf                    # an older one
+    _OK = hasattr(_tf, "threefry2x32_p") and hasattr(_tf, "_threefry2x32_lowering")
+except ImportError:
+    _OK = False
+
 _applied = False
 
 
-def _threefry_module():
-    try:
-        from jax._src.random import threefry2x32 as tf    # jax >= 0.8
-    except ImportError:
-        try:
-            from jax._src import prng as tf               # older jax
-        except ImportError:
-            return None
-    return tf if hasattr(tf, "threefry2x32_p") and hasattr(tf, "_threefry2x32_lowering") else None
+def _lower(rolled: bool) -> bool:
+    if not _OK:
+        return False
+    rule = mlir.lower_fun(functools.partial(_tf._threefry2x32_lowering, use_rolled_loops=rolled),
+                          multiple_results=True)
+    mlir.register_lowering(_tf.threefry2x32_p, rule, platform="cpu")
+    return True
 
 
 def unroll_threefry() -> bool:
     """Lower threefry2x32 on CPU without its loop (idempotent). True where it applies."""
     global _applied
-    if _applied:
-        return True
-    tf = _threefry_module()
-    if tf is None:
-        return False
-    from jax._src.interpreters import mlir
-    rule = mlir.lower_fun(functools.partial(tf._threefry2x32_lowering, use_rolled_loops=False),
-                          multiple_results=True)
-    mlir.register_lowering(tf.threefry2x32_p, rule, platform="cpu")
-    _applied = True
-    return True
+    _applied = _applied or _lower(rolled=False)
+    return _applied
 
 
 def rolled_threefry() -> None:
     """JAX's own CPU lowering again (the loop): for comparisons and tests."""
     global _applied
-    tf = _threefry_module()
-    if tf is None:
-        return
-    from jax._src.interpreters import mlir
-    rule = mlir.lower_fun(functools.partial(tf._threefry2x32_lowering, use_rolled_loops=True),
-                          multiple_results=True)
-    mlir.register_lowering(tf.threefry2x32_p, rule, platform="cpu")
+    _lower(rolled=True)
     _applied = False
