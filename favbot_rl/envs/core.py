@@ -54,9 +54,11 @@ def hit_caps(num_envs: int) -> tuple[int, ...]:
 
 
 #: kick slots of ``transition_batch``'s first pass; the drives that use all of them run again with
-#: ``kick_slots`` (0.24 % of random duration-mode drives, none of 8,192 frequency-mode ones of
-#: 1 s; 24 % of 9 kHz drives of 5 s, the kickiest, a Poisson number of kicks with mean 2.5)
-FIRST_KICK_SLOTS = 4
+#: ``kick_slots``: of 16,384 random drives, 0.54 % in duration mode and 0.05 % of the frequency
+#: mode's 1-s drives (at 4 slots 0.23 % and 0.006 %, at 2 slots 1.1 % and 0.30 %); of 9 kHz drives
+#: of 5 s, the kickiest (a Poisson number of kicks, mean 2.5), 46 % (4 slots: 24 %). 3 slots gave
+#: the fastest step, 1.08-1.09x 4 slots without the camera in both action modes (paired rounds)
+FIRST_KICK_SLOTS = 3
 
 
 @struct.dataclass

@@ -211,7 +211,9 @@ def _piece(pose, x, tw, bounce, h, p: RobotParams, zn, gaps, kicks):
     th = pose[2] + tw[2] * u + turned                       # heading at each arc's start
     dx_b, dy_b = arc_displacement(tw, g)
     c, sn = fastmath.sincos(th)
-    steps = jnp.stack([c * dx_b - sn * dy_b, sn * dx_b + c * dy_b], -1)       # (K + 1, 2)
+    # each arc's displacement, once: fused into the prefix sum below, XLA recomputes every
+    # arc's sines and cosines in each term of each sum that reads it (K + 1 times over)
+    steps = jax.lax.optimization_barrier(jnp.stack([c * dx_b - sn * dy_b, sn * dx_b + c * dy_b], -1))  # (K + 1, 2)
     xy = pose[:2] + jnp.concatenate([jnp.zeros((1, 2), op.dtype), jnp.cumsum(steps, 0)[:-1]], 0)
     th_end = pose[2] + tw[2] * op + turned[-1]
     # HEADING DIFFUSION: Brownian per cm; its end value and, to first order, the lateral

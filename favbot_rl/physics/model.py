@@ -71,7 +71,8 @@ class Derived(NamedTuple):
     sin_psi: jnp.ndarray   # (K,)
     cos_psi: jnp.ndarray   # (K,)
     amp_mat: jnp.ndarray   # (3, K) |S_ik| g_k: vibration magnitude per contact
-    thr_mat: jnp.ndarray   # (3, K, 2) S_ik g_k (cos phi_k, sin phi_k): signed drive
+    thr_mat: jnp.ndarray   # (3, 2, K) S_ik g_k (cos phi_k, sin phi_k): signed drive (K minor: the
+                           # layout the contraction with the thrust reads, so no step transposes it)
     mu: jnp.ndarray        # (3,) friction threshold mu_s n_i
     speed_k: jnp.ndarray   # () v0 * eta * tilt efficiency
     weights: jnp.ndarray   # (3,) normalised contact weights of the rigid fit
@@ -91,7 +92,7 @@ def derive(p: RobotParams) -> Derived:
     return Derived(
         loads=loads, f0_khz=mode_frequencies_khz(p, loads), inv_q=1.0 / p.mode_q,
         sin_psi=jnp.sin(p.mode_psi), cos_psi=jnp.cos(p.mode_psi),
-        amp_mat=jnp.abs(share_t), thr_mat=share_t[:, :, None] * direction[None], mu=p.mu_s * loads,
+        amp_mat=jnp.abs(share_t), thr_mat=share_t[:, None, :] * direction.T[None], mu=p.mu_s * loads,
         speed_k=p.speed_scale * p.efficiency * jnp.sin(2.0 * p.tilt_rad) / _REF_TILT_EFF,
         weights=c, p_bar=p_bar, q=q, inertia=jnp.sum(c * jnp.sum(q ** 2, axis=-1)))
 
@@ -144,7 +145,7 @@ def contact_state(freq_khz, p: RobotParams, d: Derived | None = None, f0_jitter=
         f0 = f0 * (1.0 + p.mode_bristle @ f0_jitter)
     amp, thrust = _response(freq_khz, f0, d.inv_q, d.sin_psi, d.cos_psi, p)
     mag = d.amp_mat @ amp                                       # (3,) F_i
-    drive = jnp.einsum("ikc,k->ic", d.thr_mat, thrust)          # (3, 2) D_i
+    drive = jnp.einsum("ick,k->ic", d.thr_mat, thrust)          # (3, 2) D_i
     mu = d.mu if mu_jitter is None else d.mu * (1.0 + mu_jitter)
     excess = p.softness * jax.nn.softplus((mag - mu) / p.softness)
     scale = d.speed_k * excess / (mag + _EPS)

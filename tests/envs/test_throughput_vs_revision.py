@@ -75,3 +75,17 @@ def test_the_harness_actions_are_uniform_in_range_and_seeded(load_script):
         expect = 20_000 / k
         assert np.all(np.abs(counts - expect) < 5 * np.sqrt(expect)), counts
     assert (a[:, 0] == b[:, 0]).mean() < 0.02           # independent of the other key's: 1 in 100
+
+
+def test_the_first_pass_slot_benchmark_refuses_bad_slot_lists_and_sizes(load_script, capsys):
+    bench = load_script("benchmarks/first_kick_slots.py")
+    for bad in ("0,3", "4,4", "three", ""):
+        with pytest.raises(SystemExit):
+            bench.main(["--slots", bad])
+        assert f"--slots {bad!r}: distinct integers >= 1" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        bench.main(["--rounds", "0"])
+    assert "--rounds 0: must be >= 1" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        bench.main(["--mode", "modes"])
+    assert "invalid choice: 'modes'" in capsys.readouterr().err
