@@ -56,8 +56,10 @@ def hit_caps(num_envs: int) -> tuple[int, ...]:
 #: kick slots of ``transition_batch``'s first pass; the drives that use all of them run again with
 #: ``kick_slots``: of 16,384 random drives, 0.54 % in duration mode and 0.05 % of the frequency
 #: mode's 1-s drives (at 4 slots 0.23 % and 0.006 %, at 2 slots 1.1 % and 0.30 %); of 9 kHz drives
-#: of 5 s, the kickiest (a Poisson number of kicks, mean 2.5), 46 % (4 slots: 24 %). 3 slots gave
-#: the fastest step, 1.08-1.09x 4 slots without the camera in both action modes (paired rounds)
+#: of 5 s, the kickiest (a Poisson number of kicks, mean 2.5), 46 % (4 slots: 24 %). Without the
+#: camera, 3 slots ran at 1.06x / 1.09x 4 slots (frequency / duration mode) and 2 slots at 1.10x /
+#: 1.11x, within the noise of each other (``benchmarks/first_kick_slots.py``, 12 paired rounds):
+#: 3, which redoes fewer drives
 FIRST_KICK_SLOTS = 3
 
 
