@@ -123,6 +123,8 @@ def run(args) -> int:
         import tempfile
         with tempfile.TemporaryDirectory() as tmp:
             apply_overrides(env_cfg or EnvConfig(), scenario, args.sets, tmp)
+    if args.controller == "policy":
+        _warn_compounded_robot(args.sets, getattr(pol.cfg, "sets", None) or [], pol.name)
     claim_out_dir(args.out, "evaluate")   # before any work: a file, read-only or another run is refused
     env_cfg, scenario = apply_overrides(env_cfg or EnvConfig(), scenario, args.sets, args.out / "derived")
     if args.scale_filter:
@@ -146,6 +148,7 @@ def run(args) -> int:
     what = controller.name if args.controller == "policy" else f"{args.controller} / {args.actuation}"
     print(f"evaluate {what} / {scenario_name}: {args.episodes} episodes "
           f"in {metrics['wall_s_incl_compile']:.1f} s (incl. compile) -> {path}")
+    print(f"  model {metrics['model']}")
     print(f"  success {sr['mean']:.3f} [{sr['ci95'][0]:.3f}, {sr['ci95'][1]:.3f}]; mission time "
           f"{_fmt(metrics['mission_time_s'])} s (failures at the limit: "
           f"{_fmt(metrics['time_with_failures_s'])} s); energy {_fmt(metrics['energy_j'])} J; cycles "
@@ -153,3 +156,21 @@ def run(args) -> int:
           f"{_fmt(metrics['turn_reversals_per_episode'], 2)}; final distance "
           f"{_fmt(metrics['final_distance_cm'])} cm")
     return 0
+
+
+#: robot overrides that act on the robot they are given for (a scale multiplies, a shift adds)
+_RELATIVE_ROBOT_KEYS = ("robot.f0_scale", "robot.f0_shift")
+
+
+def _warn_compounded_robot(sets, trained_sets, policy_name) -> bool:
+    """Say so when ``--set robot.f0_scale`` (or ``f0_shift``) is given for a policy whose run was
+    trained with one: the override acts on the robot the policy was trained on, so the two
+    compound (a run trained at ``robot.f0_scale=1.10`` evaluated with ``--set
+    robot.f0_scale=1.10`` meets a robot x 1.21). Returns whether it warned."""
+    def relative(items):
+        return [s for s in items if s.split("=", 1)[0].strip() in _RELATIVE_ROBOT_KEYS]
+    given, trained = relative(sets), relative(trained_sets)
+    if given and trained:
+        print(f"evaluate: {' '.join(given)} applies on top of the robot {policy_name} was trained on "
+              f"({' '.join(trained)}): the two compound; leave it out to evaluate that robot")
+    return bool(given and trained)

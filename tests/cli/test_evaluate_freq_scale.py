@@ -43,3 +43,20 @@ def test_policy_is_driven_through_the_scale_filter(tmp_path, builds):
     m = json.loads((out / "metrics.json").read_text())
     assert m["scale_filter"] is True and m["controller"].endswith("+ scale filter")
     assert m["success_rate"]["n"] == 8 and m["filter_builds"] == builds
+
+
+@pytest.mark.parametrize("given, trained, warns", [
+    (["robot.f0_scale=1.10"], ["robot.f0_scale=1.10"], True),     # x 1.21, not x 1.10
+    (["robot.f0_shift=0.5"], ["robot.f0_scale=0.9"], True),
+    (["robot.f0_scale=1.10"], [], False),                         # a nominal run: the robot x 1.10
+    (["robot.substrate=teflon"], ["robot.f0_scale=1.10"], False),  # absolute: replaces
+    ([], ["robot.f0_scale=1.10"], False),
+])
+def test_evaluate_says_when_a_scale_compounds_the_runs_own(capsys, given, trained, warns):
+    from favbot_rl.cli.evaluate import _warn_compounded_robot
+
+    assert _warn_compounded_robot(given, trained, "RUN") is warns
+    out = capsys.readouterr().out
+    assert ("compound" in out) is warns
+    if warns:
+        assert given[0] in out and trained[0] in out
