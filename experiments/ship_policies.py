@@ -161,13 +161,12 @@ def check_run_model(run: Path, sb3: bool = False) -> None:
     import json
 
     from favbot_rl.agents.sb3_train import run_model
-    from favbot_rl.config import load
-    from favbot_rl.envs.config import EnvConfig
+    from favbot_rl.envs.config import load_env_config
     from favbot_rl.envs.core import robot_configs
     from favbot_rl.physics.dynamics import model_version
 
     trained = run_model(run) if sb3 else json.loads((run / "metrics.json").read_text()).get("model")
-    today = model_version(*robot_configs(load(EnvConfig, run / "env_config.yaml", "env")))
+    today = model_version(*robot_configs(load_env_config(run / "env_config.yaml")))
     if trained != today:
         raise SystemExit(f"{run}: trained on the model {trained or '(none recorded)'}, today's is {today}: "
                          f"give another --runs to train afresh")

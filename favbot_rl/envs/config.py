@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 from typing import Literal, get_args
 
 from favbot_rl.actuation import ACTION_NVEC, DURATION_ACTION_MAX_S, check_action_duration, load_table
@@ -137,6 +138,25 @@ class EnvConfig:
         return dataclasses.replace(self, **kw)
 
 
-def load_env_config(name_or_path: str = "default", **overrides) -> EnvConfig:
-    cfg = load(EnvConfig, name_or_path, "env")
+def load_env_config(name_or_path: str | Path = "default", **overrides) -> EnvConfig:
+    cfg = _relocated(load(EnvConfig, name_or_path, "env"), name_or_path)
     return dataclasses.replace(cfg, **overrides) if overrides else cfg
+
+
+def _relocated(cfg: EnvConfig, name_or_path: str | Path) -> EnvConfig:
+    """``cfg`` loaded from a run's ``env_config.yaml`` after the run was moved or copied.
+
+    The YAML names its derived robot and camera (``envs.overrides``: content-hashed files in the
+    run's ``derived/``) by the absolute path they had when it was written. Where that path is gone
+    and a ``derived/`` beside the YAML holds a file of that name, that file is used. The hash in
+    the name is of the content, so the file is the same config."""
+    path = Path(name_or_path)
+    if path.suffix not in (".yaml", ".yml") or not path.is_file():
+        return cfg
+    here = path.parent / "derived"
+    moved = {}
+    for field in ("robot", "camera"):
+        named = Path(getattr(cfg, field))
+        if named.suffix == ".yaml" and not named.exists() and (here / named.name).is_file():
+            moved[field] = str((here / named.name).resolve())
+    return cfg.replace(**moved) if moved else cfg

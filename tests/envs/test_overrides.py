@@ -88,3 +88,29 @@ def test_evaluate_cli_random_on_a_shifted_robot(tmp_path):
     twf = m["time_with_failures_s"]
     assert twf["n"] == 4 and twf["mean"] <= 60.0 + 5.0   # a success may end the cycle crossing the limit
     assert list((tmp_path / "derived").glob("robot-*.yaml"))
+
+
+def test_a_moved_run_finds_its_derived_robot_and_camera(tmp_path):
+    """A run's env_config.yaml names its derived YAMLs by absolute path; moved or copied, the run
+    loads the same robot and camera from the derived/ beside it (and a path that still exists
+    is kept)."""
+    import shutil
+    from pathlib import Path
+
+    from favbot_rl.config import save
+    from favbot_rl.envs.config import ScenarioConfig, load_env_config
+    from favbot_rl.envs.core import robot_configs
+    from favbot_rl.physics.dynamics import model_version
+
+    run = tmp_path / "run"
+    env_cfg, _ = apply_overrides(EnvConfig(), ScenarioConfig(), ["robot.f0_scale=1.1", "camera.hfov_deg=50"],
+                                 run / "derived")
+    save(env_cfg, run / "env_config.yaml")
+    before = load_env_config(run / "env_config.yaml")
+    assert before.robot == env_cfg.robot and before.camera == env_cfg.camera      # in place: unchanged
+    shutil.move(run, tmp_path / "moved")
+    after = load_env_config(tmp_path / "moved" / "env_config.yaml")
+    assert Path(after.robot).parent == Path(after.camera).parent == (tmp_path / "moved" / "derived").resolve()
+    assert model_version(*robot_configs(after)) == model_version(*robot_configs(env_cfg.replace(
+        robot=after.robot, camera=after.camera)))
+    assert "f0x1.100" in model_version(*robot_configs(after))
