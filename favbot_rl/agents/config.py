@@ -24,6 +24,7 @@ class PPOConfig:
     robot_pool: tuple[str, ...] | None = None  # replaces the env config's robot_pool ("NAME", "NAME:SUBSTRATE", "ensemble")
     sets: tuple[str, ...] = ()           # KEY=VALUE overrides of the env config, applied last (envs.overrides; train --set)
     seed: int = 0                        # the run's PRNG seed (same seed -> same run)
+    init_from: str | None = None         # warm start: a JAX PPO policy's params (a shipped name or a run directory) in place of the random init; same network (ppo.warm_start)
     total_timesteps: int = 1_000_000     # env steps over the whole run (all envs together)
     num_envs: int = 256                  # parallel envs of the batched env
     num_steps: int = 32                  # rollout length per env and update

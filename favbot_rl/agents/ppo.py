@@ -281,9 +281,29 @@ def _jsonable(metrics: dict, i: int) -> dict:
     return {k: float(np.asarray(v)[i]) for k, v in metrics.items()}
 
 
+def warm_start(runner: RunnerState, params: Any, name: str) -> RunnerState:
+    """``runner`` with ``params`` (those of the JAX PPO policy ``name``, loaded by the caller:
+    ``control.learned.load_policy``) in place of its random ones: fine-tuning. The network must
+    be the same, leaf for leaf (a ``ValueError`` names the first leaf that differs). The optimiser
+    state is kept: Adam's initial moments are zeros of the params' shapes whatever their values,
+    so it is the state a fresh run of these params starts from."""
+    want = jax.tree_util.tree_flatten_with_path(runner.params)[0]
+    got = jax.tree_util.tree_flatten_with_path(params)[0]
+    if [p for p, _ in want] != [p for p, _ in got]:
+        raise ValueError(f"init_from {name!r}: its network's layers "
+                         f"{[jax.tree_util.keystr(p) for p, _ in got]} are not this run's "
+                         f"{[jax.tree_util.keystr(p) for p, _ in want]}")
+    for (path, a), (_, b) in zip(want, got):
+        if a.shape != b.shape or a.dtype != b.dtype:
+            raise ValueError(f"init_from {name!r}: {jax.tree_util.keystr(path)} is {b.dtype}{list(b.shape)}, "
+                             f"this run's network has {a.dtype}{list(a.shape)} (channels, hidden, recurrent or "
+                             "the action space differ)")
+    return runner._replace(params=jax.tree_util.tree_map(lambda a, b: jnp.asarray(b, a.dtype), runner.params, params))
+
+
 def train_loop(cfg: PPOConfig, env_cfg: EnvConfig, out: str | Path, *, resume: bool = False,
                writer=None, progress: bool = True, max_chunks: int | None = None,
-               trainer: Trainer | None = None) -> tuple[RunnerState, list[dict]]:
+               trainer: Trainer | None = None, init_params: Any = None) -> tuple[RunnerState, list[dict]]:
     """Run (or continue) a training run in ``out``: jitted chunks, logs, checkpoints.
 
     ``out`` receives ``checkpoints/`` (see ``favbot_rl.agents.checkpoint``) and ``metrics.json``
@@ -296,9 +316,13 @@ def train_loop(cfg: PPOConfig, env_cfg: EnvConfig, out: str | Path, *, resume: b
     optimiser state, env state, PRNG key), saying which one if it had to skip a damaged one. ``writer`` is anything with
     ``add_scalar(tag, value, step)`` (a TensorBoard ``SummaryWriter``). ``max_chunks`` stops
     after that many chunks (tests; a killed run). Returns the final ``RunnerState`` and the
-    metric rows.
+    metric rows. A fresh run of a config with ``init_from`` starts from ``init_params``, that
+    policy's params (``warm_start``; ``favbot-rl train`` loads them).
     """
     out = Path(out)
+    if cfg.init_from is not None and init_params is None and not resume:
+        raise ValueError(f"init_from {cfg.init_from!r}: pass its params as init_params "
+                         "(control.learned.load_policy(name).params)")
     trainer = trainer or make_trainer(cfg, env_cfg)
     key = jax.random.PRNGKey(cfg.seed)
     model = model_version(*robot_configs(env_cfg))   # what the run trains on, recorded with it
@@ -327,6 +351,8 @@ def train_loop(cfg: PPOConfig, env_cfg: EnvConfig, out: str | Path, *, resume: b
                                              f"{int(runner.update)} is not contiguous")
     else:
         runner = trainer.init(key)
+        if cfg.init_from is not None:
+            runner = warm_start(runner, init_params, cfg.init_from)
     start = int(runner.update)
     total = cfg.num_updates
 

@@ -57,6 +57,9 @@ def register(sub) -> None:
                    help="override of the training env (repeatable, ppo-jax; as evaluate --set): env.<field>, "
                         "env.scenario.<field>, robot.<field>, robot.f0_scale, camera.<field>; kept in "
                         "config.yaml (sets), so a resumed run keeps them")
+    p.add_argument("--init-from", default=None, metavar="NAME|RUN",
+                   help="ppo-jax: start from this JAX PPO policy's params (a shipped name or a run directory), "
+                        "not a random init: fine-tuning; the network must be the same (kept in config.yaml)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--no-tensorboard", action="store_true", help="no TensorBoard event files")
     p.set_defaults(func=run)
@@ -100,6 +103,8 @@ def resolve(args):
             raise ValueError(f"--resume {out}: no run there (needs config.yaml and checkpoints/ckpt_*.npz)")
         if args.config is not None:
             raise ValueError("--config with --resume: a resumed run keeps its saved config.yaml")
+        if args.init_from is not None:
+            raise ValueError("--init-from with --resume: a resumed run continues from its own checkpoint")
         saved = load_ppo_config(out / "config.yaml")
         if args.env is not None and args.env != saved.env_id:
             raise ValueError(f"--env {args.env!r} differs from the resumed run's {saved.env_id!r}")
@@ -121,7 +126,22 @@ def resolve(args):
     cfg = load_ppo_config(name, **overrides)
     if args.sets:
         cfg = cfg.replace(sets=tuple(cfg.sets) + tuple(args.sets))   # keys checked by PPOConfig
+    if args.init_from is not None:
+        init_params(args.init_from)   # before the folder is claimed: a ValueError lists the shipped policies
+        cfg = cfg.replace(init_from=str(args.init_from))
     return cfg, args.out, False
+
+
+def init_params(name: str):
+    """The params a run with ``init_from=name`` starts from: that JAX PPO policy's (a shipped name
+    or a run directory); ``ValueError`` for an SB3 policy or an unknown name (listing the shipped ones)."""
+    from favbot_rl.control.learned import is_sb3, load_policy
+
+    pol = load_policy(name)
+    if is_sb3(pol):
+        raise ValueError(f"--init-from {name!r} is a Stable-Baselines3 policy; the JAX PPO warm-starts from "
+                         "a JAX PPO policy")
+    return pol.params
 
 
 def resolve_sb3(args):
@@ -130,6 +150,8 @@ def resolve_sb3(args):
     from favbot_rl.envs.registration import ENV_CONFIGS
 
     overrides = _common_overrides(args, ENV_CONFIGS)
+    if getattr(args, "init_from", None) is not None:
+        raise ValueError(f"--init-from is for --algo ppo-jax, not {args.algo!r}")
     if getattr(args, "sets", None):
         raise ValueError(f"--set is for --algo ppo-jax, not {args.algo!r} (an SB3 run takes its env "
                          "from the env id and its config)")
@@ -227,8 +249,9 @@ def run(args) -> int:
           f"env steps, seed {cfg.seed} -> {out}" + (" (resumed)" if resume else ""))
     t0 = time.perf_counter()
     try:
+        start = init_params(cfg.init_from) if cfg.init_from is not None and not resume else None
         runner, rows = ppo.train_loop(cfg, env_cfg, out, resume=resume, writer=writer,
-                                      progress=not args.no_progress)
+                                      progress=not args.no_progress, init_params=start)
     finally:
         if writer is not None:
             writer.close()
