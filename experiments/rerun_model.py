@@ -129,7 +129,7 @@ class Run:
     def state(self) -> str:
         from favbot_rl.agents.config import PPOConfig
         from favbot_rl.config import load
-        from favbot_rl.envs.config import EnvConfig
+        from favbot_rl.envs.config import load_env_config
         from favbot_rl.envs.core import robot_configs
         from favbot_rl.physics.dynamics import model_version
 
@@ -137,7 +137,7 @@ class Run:
         if not (run / "metrics.json").exists():
             return "missing"
         data = json.loads((run / "metrics.json").read_text())
-        today = model_version(*robot_configs(load(EnvConfig, run / "env_config.yaml", "env")))
+        today = model_version(*robot_configs(load_env_config(run / "env_config.yaml")))
         if data.get("model") != today:
             return "stale"
         total = load(PPOConfig, run / "config.yaml", "train").num_updates
@@ -247,6 +247,10 @@ def steps() -> list[Step]:
                            "--known-scale-only", "--jobs", "2"]),
              (Json("experiments/results/adaptive/results.json", ("meta", "model")),),
              needs=(*policies, "run:", "tuned-table"), minutes=60),
+        Step("robot-ceiling", ([PY, "experiments/robot_ceiling.py", "--out", "experiments/results/adaptive/ceiling",
+                                "--jobs", "2"],),
+             (Json("experiments/results/adaptive/ceiling/results.json", ("meta", "nominal_model")),),
+             needs=("tuned-table",), minutes=45),
         Step("blind-probe", ([PY, "experiments/blind_probe.py"],),
              (Json("experiments/results/adaptive/probe/results.json", ("meta", "model")),),
              needs=policies, minutes=15),
