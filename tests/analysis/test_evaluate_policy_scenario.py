@@ -19,7 +19,8 @@ def captured(monkeypatch):
 
     def fake_evaluate(controller, table, episodes, seed, scenario, env_cfg, **kw):
         seen.update(scenario=scenario, env_cfg=env_cfg)
-        m = {"success_rate": {"mean": 1.0, "ci95": [1.0, 1.0]}, "scenario": to_dict(scenario)}  # as evaluate
+        m = {"success_rate": {"mean": 1.0, "ci95": [1.0, 1.0]}, "scenario": to_dict(scenario),  # as evaluate
+             "model": "dynamics-2/favbot@fake"}
         for k in ("mission_time_s", "energy_j", "cycles", "search_cycles", "turn_reversals_per_episode",
                   "final_distance_cm", "time_with_failures_s"):
             m[k] = {"mean": 1.0, "ci95": [1.0, 1.0]}
