@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import statistics
 import subprocess
@@ -146,11 +147,20 @@ def main(argv=None) -> dict:
            "camera": not args.no_camera, "rounds": rounds,
            "median_ratio": round(statistics.median(ratios), 3),
            "quartiles": [round(q, 3) for q in (statistics.quantiles(ratios, n=4) if len(ratios) > 1 else ratios * 3)],
-           "best_ratio": round(max(r["head"]["best"] for r in rounds) / max(r["rev"]["best"] for r in rounds), 3)}
+           "best_ratio": round(max(r["head"]["best"] for r in rounds) / max(r["rev"]["best"] for r in rounds), 3),
+           **sign_test(ratios)}
     print(f"median ratio {out['median_ratio']:.3f} (quartiles {out['quartiles'][0]:.3f}-{out['quartiles'][2]:.3f}), "
-          f"best against best {out['best_ratio']:.3f}")
+          f"best against best {out['best_ratio']:.3f}; {out['above']} of {len(ratios)} rounds above 1 "
+          f"(one-sided sign test p = {out['sign_p']:.3g})")
     print(json.dumps(out))
     return out
+
+
+def sign_test(ratios) -> dict:
+    """How many rounds this tree was faster (ratio > 1), and the one-sided sign test's p of that
+    many or more if neither tree were faster (each round a fair coin; ties count as not above)."""
+    n, k = len(ratios), sum(r > 1.0 for r in ratios)
+    return {"above": k, "sign_p": sum(math.comb(n, i) for i in range(k, n + 1)) / 2 ** n}
 
 
 if __name__ == "__main__":

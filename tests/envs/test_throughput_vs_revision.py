@@ -18,6 +18,14 @@ def test_a_bad_revision_or_round_count_is_refused(load_script, capsys):
     assert "--rounds must be >= 1, got 0" in capsys.readouterr().err
 
 
+def test_the_sign_test_counts_faster_rounds_and_gives_their_tail_probability(load_script):
+    bench = load_script("benchmarks/throughput_vs_revision.py")
+    assert bench.sign_test([1.1, 0.9, 1.0, 1.2]) == {"above": 2, "sign_p": 11 / 16}    # a tie is not above
+    r = bench.sign_test([1.01] * 20 + [0.99] * 10)
+    assert r["above"] == 20 and abs(r["sign_p"] - 0.0494) < 1e-4
+    assert bench.sign_test([0.9] * 5) == {"above": 0, "sign_p": 1.0}
+
+
 def test_the_default_revision_is_a_commit_before_the_step_size_free_drives(load_script):
     """The default ``--rev`` names a commit of this repository whose env config has no
     ``substep_s`` yet (dynamics revision 1)."""
